@@ -1,0 +1,1 @@
+harbour_add_library(common SOURCES src/error.cpp)

@@ -1,0 +1,6 @@
+# Three tiers (STYLE.md): unit (no DDS), dds (in-process, private domain), integration (real
+# processes on loopback). Each tier folder holds one subfolder per suite with its own CMakeLists.
+set(HARBOUR_TEST_DDS_CONFIG ${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-loopback.xml)
+harbour_add_subdirectories(unit)
+harbour_add_subdirectories(dds)
+harbour_add_subdirectories(integration)
