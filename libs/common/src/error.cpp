@@ -6,14 +6,16 @@ namespace {
 std::string format_config_error(const std::string& file, int line, const std::string& key,
                                 const std::string& problem)
 {
+    // Built with append() only: GCC 12 warns falsely (-Wrestrict) on "literal" + string&&.
     std::string where = file;
     if (line > 0) {
-        where += ":" + std::to_string(line);
+        where.append(":").append(std::to_string(line));
     }
     if (!key.empty()) {
-        where += ": " + key;
+        where.append(": ").append(key);
     }
-    return where + ": " + problem;
+    where.append(": ").append(problem);
+    return where;
 }
 } // namespace
 

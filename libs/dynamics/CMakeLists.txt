@@ -1,0 +1,1 @@
+harbour_add_library(dynamics SOURCES src/model.cpp DEPS harbour::common)
