@@ -1,0 +1,66 @@
+#pragma once
+// QoS, named once. Every harbour topic uses one of the three profiles in namespace qos below, on
+// both the writer and the reader side, so that no two processes can disagree on them
+// (docs/dds.md). qos_profile is a small owning wrapper with chainable setters for the rare case
+// (tests, benchmarks) that needs something else.
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdint>
+
+namespace harbour::dds {
+
+class qos_profile {
+public:
+    qos_profile(); // Cyclone's defaults (nothing set)
+    qos_profile(const qos_profile& o);
+    qos_profile& operator=(const qos_profile& o);
+    qos_profile(qos_profile&& o) noexcept
+        : q_(o.q_)
+    {
+        o.q_ = nullptr;
+    }
+    qos_profile& operator=(qos_profile&& o) noexcept;
+    ~qos_profile();
+
+    const dds_qos_t* get() const { return q_; }
+
+    // max_blocking: how long a write may block on a full reliable history before failing.
+    qos_profile& reliable(std::chrono::nanoseconds max_blocking = std::chrono::seconds(10));
+    qos_profile& best_effort();
+    qos_profile& keep_all();
+    qos_profile& keep_last(std::int32_t depth);
+    qos_profile& volatile_durability();
+    // Late joiners get the last `depth_per_instance` samples of every instance (the writer keeps
+    // them; Cyclone's transient-local retention is the durability-service history).
+    qos_profile& transient_local(std::int32_t depth_per_instance);
+    // Automatic liveliness with a finite lease: a writer whose process dies (even SIGKILL) is
+    // reported not alive to its readers after `lease`.
+    qos_profile& liveliness_automatic(std::chrono::nanoseconds lease);
+    // Samples from one writer are delivered in write order with source timestamps.
+    qos_profile& by_source_timestamp();
+
+private:
+    dds_qos_t* q_;
+};
+
+namespace qos {
+
+// Lease of every harbour writer's automatic liveliness: a vanished commander is noticed within
+// this (plus Cyclone's lease-check granularity), well inside the 0.5 s rpm-0 requirement.
+inline constexpr std::chrono::milliseconds liveliness_lease{250};
+// How many RunEvents per vessel a late-joining reader (logger, CLI) still receives.
+inline constexpr std::int32_t event_history_depth = 1000;
+
+// ShipState, ShipCommand, WaveForce: RELIABLE, KEEP_ALL (the logger sees every sample),
+// VOLATILE, automatic liveliness with liveliness_lease.
+qos_profile state_stream();
+// RunControl, DockingGoal, ModelUpdate: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance.
+qos_profile latched();
+// RunEvent: RELIABLE, KEEP_ALL, TRANSIENT_LOCAL with event_history_depth per vessel.
+qos_profile events();
+
+} // namespace qos
+
+} // namespace harbour::dds

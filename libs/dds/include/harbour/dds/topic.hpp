@@ -1,0 +1,152 @@
+#pragma once
+// Typed topic, writer and reader over the generated C types of idl/. A type T is usable once
+// topic_traits<T> is specialised (messages.hpp does it for every harbour_msg type): it names the
+// descriptor, the topic name, and whether T is "plain" (no pointers inside, so a shallow copy is a
+// full copy and reader::take can hand out values).
+
+#include "harbour/dds/entity.hpp"
+#include "harbour/dds/qos.hpp"
+
+#include <dds/dds.h>
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace harbour::dds {
+
+// Specialise with: static const dds_topic_descriptor_t* descriptor(); static constexpr const
+// char* name; static constexpr bool plain.
+template <class T> struct topic_traits;
+
+namespace detail {
+// Blocks until the entity's matched count (publication-matched for a writer, subscription-matched
+// for a reader) reaches n, or the timeout passes. Uses a private waitset; no polling.
+bool wait_for_match(
+    dds_entity_t ent, bool is_writer, std::uint32_t n, std::chrono::nanoseconds timeout);
+} // namespace detail
+
+template <class T> class topic : public entity {
+public:
+    // `name` defaults to the harbour topic name; tests may pass a unique one. Throws dds::error.
+    explicit topic(const participant& pp, const char* name = topic_traits<T>::name)
+        : entity(
+            dds_create_topic(pp.handle(), topic_traits<T>::descriptor(), name, nullptr, nullptr),
+            "dds_create_topic")
+    {
+    }
+};
+
+template <class T> class writer : public entity {
+public:
+    writer(const participant& pp, const topic<T>& t, const qos_profile& q)
+        : entity(dds_create_writer(pp.handle(), t.handle(), q.get(), nullptr), "dds_create_writer")
+    {
+    }
+
+    // Throws dds::error (e.g. DDS_RETCODE_TIMEOUT when a reliable history stayed full).
+    void write(const T& sample) const { check(dds_write(handle(), &sample), "dds_write"); }
+    // Marks the instance (key fields of `key`) disposed for every reader.
+    void dispose(const T& key) const { check(dds_dispose(handle(), &key), "dds_dispose"); }
+
+    dds_publication_matched_status_t publication_matched() const
+    {
+        dds_publication_matched_status_t st{};
+        check(dds_get_publication_matched_status(handle(), &st),
+            "dds_get_publication_matched_status");
+        return st;
+    }
+    // True once at least n readers are matched; false on timeout. Changes this writer's status
+    // mask (to PUBLICATION_MATCHED) while it waits.
+    bool wait_for_readers(std::uint32_t n, std::chrono::nanoseconds timeout) const
+    {
+        return detail::wait_for_match(handle(), true, n, timeout);
+    }
+    // Blocks until every matched reliable reader acknowledged everything written.
+    void wait_for_acks(std::chrono::nanoseconds timeout) const
+    {
+        check(dds_wait_for_acks(handle(), static_cast<dds_duration_t>(timeout.count())),
+            "dds_wait_for_acks");
+    }
+};
+
+template <class T> class reader : public entity {
+public:
+    reader(const participant& pp, const topic<T>& t, const qos_profile& q)
+        : entity(dds_create_reader(pp.handle(), t.handle(), q.get(), nullptr), "dds_create_reader")
+    {
+    }
+
+    // Takes everything available and calls fn(const T&, const dds_sample_info_t&) for each sample
+    // with valid data (disposals and unregistrations carry none and are skipped). The samples are
+    // loaned from Cyclone: fn must copy what it keeps. Returns the number passed to fn.
+    // Exceptions from fn propagate after the loan is returned.
+    template <class F> std::size_t take_each(F&& fn) const
+    {
+        constexpr std::size_t batch = 64;
+        std::size_t delivered = 0;
+        for (;;) {
+            std::array<void*, batch> buf{};
+            std::array<dds_sample_info_t, batch> info;
+            const dds_return_t n
+                = check(dds_take(handle(), buf.data(), info.data(), batch, batch), "dds_take");
+            if (n == 0) {
+                return delivered;
+            }
+            loan_guard guard{handle(), buf.data(), n};
+            for (dds_return_t i = 0; i < n; ++i) {
+                if (info[static_cast<std::size_t>(i)].valid_data) {
+                    fn(*static_cast<const T*>(buf[static_cast<std::size_t>(i)]),
+                        info[static_cast<std::size_t>(i)]);
+                    ++delivered;
+                }
+            }
+            if (static_cast<std::size_t>(n) < batch) {
+                return delivered;
+            }
+        }
+    }
+
+    // Appends every available valid sample to `out`; returns how many. Only for plain types
+    // (no pointers inside); use take_each for the others.
+    std::size_t take(std::vector<T>& out) const
+    {
+        static_assert(topic_traits<T>::plain,
+            "reader::take copies samples shallowly; use take_each for this type");
+        return take_each([&out](const T& s, const dds_sample_info_t&) { out.push_back(s); });
+    }
+
+    // Liveliness of the matched writers; reading it resets the LIVELINESS_CHANGED trigger.
+    dds_liveliness_changed_status_t liveliness_changed() const
+    {
+        dds_liveliness_changed_status_t st{};
+        check(
+            dds_get_liveliness_changed_status(handle(), &st), "dds_get_liveliness_changed_status");
+        return st;
+    }
+    dds_subscription_matched_status_t subscription_matched() const
+    {
+        dds_subscription_matched_status_t st{};
+        check(dds_get_subscription_matched_status(handle(), &st),
+            "dds_get_subscription_matched_status");
+        return st;
+    }
+    // True once at least n writers are matched; false on timeout. Changes this reader's status
+    // mask (to SUBSCRIPTION_MATCHED) while it waits.
+    bool wait_for_writers(std::uint32_t n, std::chrono::nanoseconds timeout) const
+    {
+        return detail::wait_for_match(handle(), false, n, timeout);
+    }
+
+private:
+    struct loan_guard {
+        dds_entity_t rd;
+        void** buf;
+        dds_return_t n;
+        ~loan_guard() { (void)dds_return_loan(rd, buf, n); }
+    };
+};
+
+} // namespace harbour::dds

@@ -1,0 +1,129 @@
+#include "harbour/dds/waitset.hpp"
+
+#include "harbour/dds/topic.hpp"
+
+#include <algorithm>
+
+namespace harbour::dds {
+
+dds_duration_t to_duration(std::chrono::nanoseconds d)
+{
+    if (d.count() >= DDS_INFINITY) {
+        return DDS_INFINITY;
+    }
+    return std::max<dds_duration_t>(0, static_cast<dds_duration_t>(d.count()));
+}
+
+read_condition::read_condition(const entity& reader, std::uint32_t mask)
+    : entity(dds_create_readcondition(reader.handle(), mask), "dds_create_readcondition")
+{
+}
+
+guard_condition::guard_condition(const participant& pp)
+    : entity(dds_create_guardcondition(pp.handle()), "dds_create_guardcondition")
+{
+}
+
+void guard_condition::trigger() const
+{
+    check(dds_set_guardcondition(handle(), true), "dds_set_guardcondition");
+}
+
+void guard_condition::reset() const
+{
+    check(dds_set_guardcondition(handle(), false), "dds_set_guardcondition");
+}
+
+bool guard_condition::triggered() const
+{
+    bool t = false;
+    check(dds_read_guardcondition(handle(), &t), "dds_read_guardcondition");
+    return t;
+}
+
+bool guard_condition::take() const
+{
+    bool t = false;
+    check(dds_take_guardcondition(handle(), &t), "dds_take_guardcondition");
+    return t;
+}
+
+waitset::waitset(const participant& pp)
+    : entity(dds_create_waitset(pp.handle()), "dds_create_waitset")
+{
+}
+
+void waitset::attach(const entity& e, dds_attach_t token)
+{
+    check(dds_waitset_attach(handle(), e.handle(), token), "dds_waitset_attach");
+    triggered_.resize(triggered_.size() + 1);
+}
+
+void waitset::detach(const entity& e)
+{
+    check(dds_waitset_detach(handle(), e.handle()), "dds_waitset_detach");
+    if (!triggered_.empty()) {
+        triggered_.pop_back();
+    }
+}
+
+std::span<const dds_attach_t> waitset::wait(std::chrono::nanoseconds timeout)
+{
+    const dds_return_t n = check(
+        dds_waitset_wait(handle(), triggered_.data(), triggered_.size(), to_duration(timeout)),
+        "dds_waitset_wait");
+    return {triggered_.data(), std::min(static_cast<std::size_t>(n), triggered_.size())};
+}
+
+std::span<const dds_attach_t> waitset::wait_until(dds_time_t deadline)
+{
+    const dds_return_t n
+        = check(dds_waitset_wait_until(handle(), triggered_.data(), triggered_.size(), deadline),
+            "dds_waitset_wait_until");
+    return {triggered_.data(), std::min(static_cast<std::size_t>(n), triggered_.size())};
+}
+
+namespace detail {
+
+bool wait_for_match(
+    dds_entity_t ent, bool is_writer, std::uint32_t n, std::chrono::nanoseconds timeout)
+{
+    const auto count = [&]() -> std::uint32_t {
+        if (is_writer) {
+            dds_publication_matched_status_t st{};
+            check(
+                dds_get_publication_matched_status(ent, &st), "dds_get_publication_matched_status");
+            return st.current_count;
+        }
+        dds_subscription_matched_status_t st{};
+        check(dds_get_subscription_matched_status(ent, &st), "dds_get_subscription_matched_status");
+        return st.current_count;
+    };
+    const dds_time_t deadline
+        = timeout.count() >= DDS_INFINITY ? DDS_NEVER : dds_time() + to_duration(timeout);
+    const dds_entity_t pp = check(dds_get_participant(ent), "dds_get_participant");
+    entity ws(dds_create_waitset(pp), "dds_create_waitset");
+    check(dds_set_status_mask(
+              ent, is_writer ? DDS_PUBLICATION_MATCHED_STATUS : DDS_SUBSCRIPTION_MATCHED_STATUS),
+        "dds_set_status_mask");
+    check(dds_waitset_attach(ws.handle(), ent, 0), "dds_waitset_attach");
+    for (;;) {
+        // Reading the status resets its trigger, so the next wait blocks until it changes.
+        if (count() >= n) {
+            (void)dds_waitset_detach(ws.handle(), ent);
+            return true;
+        }
+        dds_attach_t token = 0;
+        const dds_return_t rc = check(
+            dds_waitset_wait_until(ws.handle(), &token, 1, deadline), "dds_waitset_wait_until");
+        if (rc == 0 && dds_time() >= deadline) {
+            const bool ok = count() >= n;
+            (void)dds_waitset_detach(ws.handle(), ent);
+            return ok;
+        }
+    }
+}
+
+} // namespace detail
+
+} // namespace harbour::dds
