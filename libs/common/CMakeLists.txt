@@ -1,1 +1,1 @@
-harbour_add_library(common SOURCES src/error.cpp)
+harbour_add_library(common SOURCES src/error.cpp src/parse.cpp)

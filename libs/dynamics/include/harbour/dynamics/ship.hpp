@@ -3,6 +3,8 @@
 // Frames: earth x north, y east, ψ from x towards y (REP-103 style); body x0 forward,
 // y0 starboard, origin at midship. SI units and radians throughout.
 
+#include <string>
+
 namespace harbour::dynamics {
 
 // Non-dimensional hull derivatives of Eq. (2), Table 2 with the garbled labels restored.
@@ -39,6 +41,7 @@ struct added_mass {
 };
 
 struct ship_params {
+    std::string name = "planing-9m45"; // for logs and reports only
     double rho = 1025.0;          // water density (kg/m³)
     double g = 9.81;              // gravity (m/s²)
     double length_m = 9.45;       // L
