@@ -1,0 +1,298 @@
+#!/usr/bin/python3
+"""Builds the harbour demo report (report/index.html + PNG figures) from the run log and the
+trainer's report folders. Debian's python3-matplotlib draws the figures (docs/report.md says
+why). Units: the log holds SI and radians; figures show metres, degrees, rpm and seconds.
+
+usage: harbour_report.py --db LOG.db --out REPORT_DIR [--train-dir calm=DIR --train-dir waves=DIR]
+                         [--predictions PREDICTIONS.json] [--title TEXT]
+"""
+import argparse
+import html
+import json
+import math
+import os
+import sqlite3
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display: files only
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+
+DEG = 180.0 / math.pi
+
+
+def fail(msg):
+    print(f"harbour report: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def read_runs(db, where="", args=()):
+    cur = db.execute(
+        "SELECT run_id, condition, commander, x0, y0, psi0, goal_x, goal_y, goal_psi, tolerance, "
+        "outcome, time_s FROM runs " + where + " ORDER BY run_id", args)
+    cols = [c[0] for c in cur.description]
+    return [dict(zip(cols, row)) for row in cur.fetchall()]
+
+
+def read_run_rows(db, run_id):
+    """States of a run with the command that answered each (the last state may have none)."""
+    cur = db.execute(
+        "SELECT s.t, s.x, s.y, s.psi, s.u, s.v, s.r, c.rudder, c.rpm FROM states s "
+        "LEFT JOIN commands c ON c.run_id = s.run_id AND c.step = s.step "
+        "WHERE s.run_id = ? ORDER BY s.step", (run_id,))
+    rows = cur.fetchall()
+    out = {k: [] for k in ("t", "x", "y", "psi_deg", "u", "v", "r_deg_s", "rudder_deg", "rpm")}
+    for t, x, y, psi, u, v, r, rudder, rpm in rows:
+        out["t"].append(t)
+        out["x"].append(x)
+        out["y"].append(y)
+        out["psi_deg"].append(psi * DEG)
+        out["u"].append(u)
+        out["v"].append(v)
+        out["r_deg_s"].append(r * DEG)
+        out["rudder_deg"].append(rudder * DEG if rudder is not None else float("nan"))
+        out["rpm"].append(rpm if rpm is not None else float("nan"))
+    return out
+
+
+def berth_box(ax, run):
+    """The docking tolerance box around the berth, in chart axes (east right, north up)."""
+    gx, gy, tol = run["goal_x"], run["goal_y"], run["tolerance"]
+    dx, dy = tol * abs(gx), tol * abs(gy)
+    ax.add_patch(Rectangle((gy - dy, gx - dx), 2 * dy, 2 * dx, fill=False, ec="k", lw=1.2,
+                           label=f"berth ±{tol * 100:.0f} %"))
+    # Berth heading as an arrow (ψ from north towards east).
+    psi = run["goal_psi"]
+    ax.annotate("", xy=(gy + 6 * math.sin(psi), gx + 6 * math.cos(psi)), xytext=(gy, gx),
+                arrowprops=dict(arrowstyle="->", color="k"))
+
+
+def chart_axes(ax):
+    ax.set_xlabel("y, east (m)")
+    ax.set_ylabel("x, north (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+
+
+def campaign_figure(db, condition, commander, path):
+    runs = read_runs(db, "WHERE condition = ? AND commander = ?", (condition, commander))
+    if not runs:
+        return None
+    fig = plt.figure(figsize=(12, 6.5))
+    ax = fig.add_subplot(1, 2, 1)
+    axd = fig.add_subplot(2, 2, 2)
+    axn = fig.add_subplot(2, 2, 4, sharex=axd)
+    cmap = plt.get_cmap("viridis")
+    for i, run in enumerate(runs):
+        rows = read_run_rows(db, run["run_id"])
+        c = cmap(i / max(1, len(runs) - 1))
+        label = f"{run['psi0'] * DEG:+.0f}°"
+        ax.plot(rows["y"], rows["x"], color=c, lw=1, label=label)
+        axd.plot(rows["t"], rows["rudder_deg"], color=c, lw=0.8)
+        axn.plot(rows["t"], rows["rpm"], color=c, lw=0.8)
+    berth_box(ax, runs[0])
+    chart_axes(ax)
+    ax.set_title(f"{commander} campaign, {condition}: {len(runs)} runs from (0, 0)")
+    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    axd.set_ylabel("rudder δ (°)")
+    axd.grid(True, alpha=0.3)
+    axn.set_ylabel("propeller (rpm)")
+    axn.set_xlabel("t (s)")
+    axn.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return runs
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        cols = {h: [] for h in header}
+        for line in f:
+            parts = line.strip().split(",")
+            if len(parts) != len(header):
+                continue
+            for h, p in zip(header, parts):
+                try:
+                    cols[h].append(float(p))
+                except ValueError:
+                    cols[h].append(p)
+    return cols
+
+
+def validation_figure(train_dir, condition, path):
+    """Predicted against target on the test split, and the loss curves (paper Fig. 10)."""
+    pred_path = os.path.join(train_dir, "test_predictions.csv")
+    loss_path = os.path.join(train_dir, "loss.csv")
+    if not os.path.exists(pred_path) and not os.path.exists(loss_path):
+        return False
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    if os.path.exists(pred_path):
+        p = read_csv(pred_path)
+        for ax, name, unit in ((axes[0], "rudder_deg", "°"), (axes[1], "rpm", "rpm")):
+            tk, pk = "target_" + name, "predicted_" + name
+            if tk in p and pk in p:
+                ax.scatter(p[tk], p[pk], s=3, alpha=0.4)
+                lo = min(min(p[tk]), min(p[pk]))
+                hi = max(max(p[tk]), max(p[pk]))
+                ax.plot([lo, hi], [lo, hi], "k--", lw=0.8)
+            ax.set_xlabel(f"target {name} ({unit})")
+            ax.set_ylabel(f"predicted ({unit})")
+            ax.set_title(f"test split, {condition}")
+            ax.grid(True, alpha=0.3)
+    if os.path.exists(loss_path):
+        loss = read_csv(loss_path)
+        ax = axes[2]
+        ep = loss.get("epoch", [])
+        for key, label in (("train_loss", "training"), ("validation_loss", "validation"),
+                           ("val_loss", "validation")):
+            if key in loss and loss[key]:
+                ax.semilogy(ep, loss[key], label=label)
+        ax.set_xlabel("epoch")
+        ax.set_ylabel("loss (standardised MSE)")
+        ax.set_title("model loss")
+        ax.legend()
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def grid_figure(train_dir, condition, path):
+    grid_path = os.path.join(train_dir, "grid.csv")
+    if not os.path.exists(grid_path):
+        return False
+    g = read_csv(grid_path)
+    key = next((k for k in ("validation_mse", "test_mse", "val_mse") if k in g), None)
+    if key is None or "activation" not in g:
+        return False
+    fig, ax = plt.subplots(figsize=(12, 4))
+    labels = [f"{a[:4]} {int(l)}×{int(w)}" for a, l, w in zip(g["activation"], g["layers"],
+                                                                g["width"])]
+    ax.bar(range(len(labels)), g[key], label=key)
+    if "train_mse" in g:
+        ax.plot(range(len(labels)), g["train_mse"], "r.", label="train_mse")
+    ax.set_yscale("log")
+    ax.set_xticks(range(len(labels)))
+    ax.set_xticklabels(labels, rotation=90, fontsize=5)
+    ax.set_ylabel("MSE (standardised)")
+    ax.set_title(f"grid search, {condition} (paper Fig. 9)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def prediction_figure(db, case, path):
+    ann = read_run_rows(db, case["run_id"])
+    ref = read_run_rows(db, case["reference_run_id"]) if case.get("reference_run_id") else None
+    run = read_runs(db, "WHERE run_id = ?", (case["run_id"],))[0]
+    fig = plt.figure(figsize=(12, 6))
+    ax = fig.add_subplot(1, 2, 1)
+    if ref:
+        ax.plot(ref["y"], ref["x"], "k--", lw=1, label="demonstrator (pilot)")
+    ax.plot(ann["y"], ann["x"], "C3", lw=1.5, label="ANN controller")
+    berth_box(ax, run)
+    chart_axes(ax)
+    ax.legend(loc="upper left", fontsize=8)
+    verdict = "docked" if case.get("docked") else "not docked"
+    ax.set_title(f"{case['name']}: from ψ0 = {run['psi0'] * DEG:+.1f}°, {verdict} "
+                 f"at {case.get('time_s', float('nan')):.1f} s")
+    specs = (("u", "u (m/s)"), ("psi_deg", "ψ (°)"), ("rudder_deg", "δ (°)"), ("rpm", "rpm"))
+    for i, (k, label) in enumerate(specs):
+        a = fig.add_subplot(4, 2, 2 * (i + 1))
+        if ref:
+            a.plot(ref["t"], ref[k], "k--", lw=0.8)
+        a.plot(ann["t"], ann[k], "C3", lw=1)
+        a.set_ylabel(label)
+        a.grid(True, alpha=0.3)
+        if i == len(specs) - 1:
+            a.set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--db", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--train-dir", action="append", default=[], metavar="CONDITION=DIR")
+    ap.add_argument("--predictions")
+    ap.add_argument("--title", default="harbour demo report")
+    ap.add_argument("--commander", default="pilot", help="commander of the campaign runs")
+    a = ap.parse_args()
+    if not os.path.exists(a.db):
+        fail(f"--db {a.db}: no such file")
+    os.makedirs(a.out, exist_ok=True)
+    db = sqlite3.connect(f"file:{a.db}?mode=ro", uri=True)
+    sections = []
+
+    for condition in ("calm", "waves"):
+        name = f"campaign_{condition}.png"
+        runs = campaign_figure(db, condition, a.commander, os.path.join(a.out, name))
+        if runs:
+            rows = "".join(
+                f"<tr><td>{r['run_id']}</td><td>{r['psi0'] * DEG:+.1f}</td><td>{r['outcome']}</td>"
+                f"<td>{(r['time_s'] or float('nan')):.1f}</td></tr>" for r in runs)
+            sections.append(
+                f"<h2>Campaign in {condition} (paper Table 3, Fig. {7 if condition == 'calm' else 8})</h2>"
+                f"<img src='{name}'><table><tr><th>run</th><th>ψ0 (°)</th><th>outcome</th>"
+                f"<th>time (s)</th></tr>{rows}</table>")
+
+    for spec in a.train_dir:
+        if "=" not in spec:
+            fail(f"--train-dir {spec}: expected CONDITION=DIR")
+        condition, d = spec.split("=", 1)
+        metrics_html = ""
+        mpath = os.path.join(d, "metrics.json")
+        if os.path.exists(mpath):
+            with open(mpath) as f:
+                metrics_html = "<pre>" + html.escape(json.dumps(json.load(f), indent=2)) + "</pre>"
+        v = f"validation_{condition}.png"
+        g = f"grid_{condition}.png"
+        parts = [f"<h2>Training, {condition}</h2>", metrics_html]
+        if validation_figure(d, condition, os.path.join(a.out, v)):
+            parts.append(f"<img src='{v}'>")
+        if grid_figure(d, condition, os.path.join(a.out, g)):
+            parts.append(f"<img src='{g}'>")
+        sections.append("".join(parts))
+
+    if a.predictions:
+        with open(a.predictions) as f:
+            cases = json.load(f)
+        rows = []
+        imgs = []
+        for i, case in enumerate(cases):
+            name = f"prediction_{i + 1}.png"
+            prediction_figure(db, case, os.path.join(a.out, name))
+            imgs.append(f"<img src='{name}'>")
+            e = case.get("error", {})
+            rows.append(
+                f"<tr><td>{html.escape(case['name'])}</td><td>{html.escape(case.get('initial_text', ''))}</td>"
+                f"<td>{'yes' if case.get('docked') else 'no'}</td><td>{case.get('time_s', float('nan')):.1f}</td>"
+                f"<td>{e.get('x', float('nan')):+.2f}</td><td>{e.get('y', float('nan')):+.2f}</td>"
+                f"<td>{e.get('psi_deg', float('nan')):+.2f}</td></tr>")
+        sections.append(
+            "<h2>Predictions (paper Table 4, Fig. 11, 12)</h2><table><tr><th>case</th><th>initial</th>"
+            "<th>docked</th><th>time (s)</th><th>Δx (m)</th><th>Δy (m)</th><th>Δψ (°)</th></tr>"
+            + "".join(rows) + "</table>" + "".join(imgs))
+
+    page = (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(a.title)}</title>"
+            "<style>body{font-family:sans-serif;max-width:1250px;margin:auto}img{max-width:100%}"
+            "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px}</style>"
+            f"</head><body><h1>{html.escape(a.title)}</h1>"
+            "<p>Chart view: east to the right, north up. Log: " + html.escape(os.path.basename(a.db))
+            + "</p>" + "".join(sections) + "</body></html>")
+    with open(os.path.join(a.out, "index.html"), "w") as f:
+        f.write(page)
+    print(f"report: {os.path.join(a.out, 'index.html')}")
+
+
+if __name__ == "__main__":
+    main()
