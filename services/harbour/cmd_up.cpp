@@ -1,0 +1,136 @@
+// `harbour up FILE`: starts the processes of a launch file (deploy/launch/*.toml) in the
+// foreground with "[name] " prefixed output; Ctrl-C (or SIGTERM) stops them all. When one of
+// them exits by itself the others are stopped too, since the system is incomplete without it.
+
+#include "command.hpp"
+#include "harbour/common/error.hpp"
+#include "harbour/launch/launch_file.hpp"
+#include "harbour/launch/process.hpp"
+
+#include <cxxopts.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+namespace {
+
+std::atomic<int> stop_signal{0};
+
+extern "C" void on_stop_signal(int sig)
+{
+    stop_signal.store(sig);
+}
+
+// Installs the handlers for the lifetime of the command and restores the old ones after.
+class stop_signals {
+public:
+    stop_signals()
+    {
+        struct sigaction sa { };
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        ::sigaction(SIGINT, &sa, &old_int_);
+        ::sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~stop_signals()
+    {
+        ::sigaction(SIGINT, &old_int_, nullptr);
+        ::sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    stop_signals(const stop_signals&) = delete;
+    stop_signals& operator=(const stop_signals&) = delete;
+
+private:
+    struct sigaction old_int_ { };
+    struct sigaction old_term_ { };
+};
+
+std::string command_line(const harbour::launch::process_spec& p)
+{
+    std::string s;
+    for (const auto& [k, v] : p.env) {
+        s += k + "=" + v + " ";
+    }
+    s += p.executable;
+    for (const auto& a : p.args) {
+        s += " " + a;
+    }
+    return s;
+}
+
+int run_up(int argc, char** argv)
+{
+    cxxopts::Options opts(argv[0],
+        "Start the processes of a launch file in the foreground; "
+        "Ctrl-C stops them all.");
+    opts.positional_help("FILE");
+    opts.add_options()("file", "launch file (deploy/launch/*.toml)", cxxopts::value<std::string>())(
+        "print", "print each process's command line and exit")("grace",
+        "seconds between SIGTERM and SIGKILL when stopping (s)",
+        cxxopts::value<double>()->default_value("3"))("h,help", "this help");
+    opts.parse_positional({"file"});
+    cxxopts::ParseResult args;
+    try {
+        args = opts.parse(argc, argv);
+    } catch (const cxxopts::exceptions::exception& e) {
+        throw harbour::common::input_error(e.what());
+    }
+    if (args.count("help")) {
+        std::cout << opts.help() << "Launch file format: see deploy/launch/calm.toml.\n";
+        return harbour::common::exit_ok;
+    }
+    if (!args.count("file")) {
+        throw harbour::common::input_error("a launch FILE is required (e.g. deploy/launch/"
+                                           "calm.toml)");
+    }
+    const double grace_s = args["grace"].as<double>();
+    if (!(grace_s >= 0.0 && grace_s <= 600.0)) {
+        throw harbour::common::input_error("--grace: must be in [0, 600] s");
+    }
+    const auto grace = std::chrono::milliseconds(static_cast<long>(grace_s * 1000.0));
+    const auto file = harbour::launch::load_launch_file(
+        args["file"].as<std::string>(), harbour::cli::executable_dir());
+    if (args.count("print")) {
+        for (const auto& p : file.processes) {
+            std::cout << "[" << p.name << "] " << command_line(p) << '\n';
+        }
+        return harbour::common::exit_ok;
+    }
+
+    stop_signals signals;
+    harbour::launch::process_group group;
+    for (const auto& p : file.processes) {
+        auto& child = group.start(p);
+        std::fprintf(stderr, "[up] started %s (pid %d)\n", p.name.c_str(), child.pid());
+    }
+    int status = harbour::common::exit_ok;
+    while (stop_signal.load() == 0) {
+        if (auto* dead = group.first_exited()) {
+            const auto st = *dead->exit_status();
+            std::fprintf(stderr, "[up] %s exited (%s): stopping the others\n", dead->name().c_str(),
+                st.describe().c_str());
+            status = st.success() ? harbour::common::exit_ok : harbour::common::exit_failure;
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (stop_signal.load() != 0) {
+        std::fprintf(stderr, "[up] signal %d: stopping %zu processes\n", stop_signal.load(),
+            group.children().size());
+    }
+    group.stop_all(grace);
+    for (auto& c : group.children()) {
+        std::fprintf(
+            stderr, "[up] %s: %s\n", c->name().c_str(), c->exit_status()->describe().c_str());
+    }
+    return status;
+}
+
+const harbour::cli::registrar reg(
+    "up", "run the processes of a launch file (Ctrl-C stops all)", run_up);
+
+} // namespace

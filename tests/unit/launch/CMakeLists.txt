@@ -1,0 +1,1 @@
+harbour_add_test(launch_test SOURCES launch_test.cpp DEPS harbour::launch LABELS unit TIMEOUT 60)
