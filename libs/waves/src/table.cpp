@@ -336,7 +336,8 @@ void write_regular_table(std::ostream& out, const hull_box& h, double reflection
             amp_phase({0.0, -u.x_sin});
             amp_phase({0.0, -u.y_sin});
             amp_phase({u.n_cos, 0.0});
-            out << ',' << d.x_n << ',' << d.y_n << ',' << d.n_nm << '\n';
+            // + 0.0 turns −0 into 0 in the text.
+            out << ',' << d.x_n + 0.0 << ',' << d.y_n + 0.0 << ',' << d.n_nm + 0.0 << '\n';
         }
     }
 }
