@@ -124,6 +124,36 @@ bool wait_for_match(
     }
 }
 
+std::vector<dds_guid_t> matched_participants(dds_entity_t ent, bool is_writer)
+{
+    std::vector<dds_instance_handle_t> handles(8);
+    for (;;) {
+        const dds_return_t n = is_writer
+            ? check(dds_get_matched_subscriptions(ent, handles.data(), handles.size()),
+                "dds_get_matched_subscriptions")
+            : check(dds_get_matched_publications(ent, handles.data(), handles.size()),
+                "dds_get_matched_publications");
+        // n is the total number matched, which may exceed the room given.
+        if (static_cast<std::size_t>(n) <= handles.size()) {
+            handles.resize(static_cast<std::size_t>(n));
+            break;
+        }
+        handles.resize(static_cast<std::size_t>(n));
+    }
+    std::vector<dds_guid_t> out;
+    out.reserve(handles.size());
+    for (dds_instance_handle_t ih : handles) {
+        dds_builtintopic_endpoint_t* ep = is_writer ? dds_get_matched_subscription_data(ent, ih)
+                                                    : dds_get_matched_publication_data(ent, ih);
+        if (ep == nullptr) {
+            continue; // unmatched meanwhile
+        }
+        out.push_back(ep->participant_key);
+        dds_builtintopic_free_endpoint(ep);
+    }
+    return out;
+}
+
 } // namespace detail
 
 } // namespace harbour::dds

@@ -26,7 +26,20 @@ namespace detail {
 // for a reader) reaches n, or the timeout passes. Uses a private waitset; no polling.
 bool wait_for_match(
     dds_entity_t ent, bool is_writer, std::uint32_t n, std::chrono::nanoseconds timeout);
+// Participant GUIDs of the matched remote (or local) endpoints, one per endpoint.
+std::vector<dds_guid_t> matched_participants(dds_entity_t ent, bool is_writer);
 } // namespace detail
+
+// Whether two GUIDs are the same.
+inline bool same_guid(const dds_guid_t& a, const dds_guid_t& b)
+{
+    for (std::size_t i = 0; i < sizeof a.v; ++i) {
+        if (a.v[i] != b.v[i]) {
+            return false;
+        }
+    }
+    return true;
+}
 
 template <class T> class topic : public entity {
 public:
@@ -63,6 +76,13 @@ public:
     bool wait_for_readers(std::uint32_t n, std::chrono::nanoseconds timeout) const
     {
         return detail::wait_for_match(handle(), true, n, timeout);
+    }
+    // The participants of the readers matched now (one entry per reader): lets a node check
+    // that one process has both endpoints it needs (e.g. a commander's state reader and
+    // command writer) before it starts a lockstep exchange.
+    std::vector<dds_guid_t> matched_reader_participants() const
+    {
+        return detail::matched_participants(handle(), true);
     }
     // Blocks until every matched reliable reader acknowledged everything written.
     void wait_for_acks(std::chrono::nanoseconds timeout) const
@@ -109,6 +129,33 @@ public:
         }
     }
 
+    // As take_each, but fn also sees the samples without data, which carry only the key fields
+    // and an instance state change (info.valid_data false): a writer that was disposed, lost
+    // its liveliness or went away (DDS_IST_NOT_ALIVE_NO_WRITERS). Returns the number of samples.
+    template <class F> std::size_t take_each_with_invalid(F&& fn) const
+    {
+        constexpr std::size_t batch = 64;
+        std::size_t delivered = 0;
+        for (;;) {
+            std::array<void*, batch> buf{};
+            std::array<dds_sample_info_t, batch> info;
+            const dds_return_t n
+                = check(dds_take(handle(), buf.data(), info.data(), batch, batch), "dds_take");
+            if (n == 0) {
+                return delivered;
+            }
+            loan_guard guard{handle(), buf.data(), n};
+            for (dds_return_t i = 0; i < n; ++i) {
+                fn(*static_cast<const T*>(buf[static_cast<std::size_t>(i)]),
+                    info[static_cast<std::size_t>(i)]);
+                ++delivered;
+            }
+            if (static_cast<std::size_t>(n) < batch) {
+                return delivered;
+            }
+        }
+    }
+
     // Appends every available valid sample to `out`; returns how many. Only for plain types
     // (no pointers inside); use take_each for the others.
     std::size_t take(std::vector<T>& out) const
@@ -132,6 +179,11 @@ public:
         check(dds_get_subscription_matched_status(handle(), &st),
             "dds_get_subscription_matched_status");
         return st;
+    }
+    // The participants of the writers matched now (one entry per writer).
+    std::vector<dds_guid_t> matched_writer_participants() const
+    {
+        return detail::matched_participants(handle(), false);
     }
     // True once at least n writers are matched; false on timeout. Changes this reader's status
     // mask (to SUBSCRIPTION_MATCHED) while it waits.

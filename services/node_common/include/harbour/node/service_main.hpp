@@ -1,0 +1,41 @@
+#pragma once
+// The small main every harbour service has (STYLE.md "An executable"): parse flags into a config
+// struct, set up spdlog, build the node, run it, map failures to exit statuses:
+//   bad flag or file (common::input_error, cxxopts errors) → one line "<prog>: <message>", exit 2
+//   any other exception                                   → "<prog>: <message>", exit 1
+//   SIGINT/SIGTERM                                        → the node returns, exit 0
+
+#include "harbour/dynamics/ship.hpp"
+
+#include <cxxopts.hpp>
+
+#include <functional>
+#include <string>
+
+namespace harbour::node {
+
+struct common_flags {
+    int domain = 0; // DDS domain id [0, 232]
+    std::string vessel; // only this vessel id; empty: every vessel
+    std::string config; // ship file (TOML); empty: the built-in paper boat
+    std::string log_level; // trace, debug, info, warn, error, critical, off
+};
+
+// Adds --domain, --vessel, --config, --log-level and --help.
+void add_common_flags(cxxopts::Options& options);
+
+// Reads them back, checked. Throws common::input_error naming the flag.
+common_flags read_common_flags(const cxxopts::ParseResult& result);
+
+// The process's default spdlog logger: stderr, "[time] [name] [level] message", `level`.
+// Warnings and errors are flushed at once (a killed process still shows them).
+void setup_logging(const std::string& name, const std::string& level);
+
+// Ship parameters from a ship file, or the defaults (the paper's boat) for an empty path.
+// Throws common::config_error / input_error.
+dynamics::ship_params load_ship(const std::string& path);
+
+// Runs body() and maps its exceptions to exit statuses as described above.
+int guarded_main(const char* prog, const std::function<int()>& body);
+
+} // namespace harbour::node

@@ -1,0 +1,85 @@
+#include "harbour/node/service_main.hpp"
+
+#include "harbour/common/error.hpp"
+#include "harbour/common/parse.hpp"
+#include "harbour/config/ship_file.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+namespace harbour::node {
+
+void add_common_flags(cxxopts::Options& options)
+{
+    options.add_options()("domain", "DDS domain id, 0..232 (Cyclone config from CYCLONEDDS_URI)",
+        cxxopts::value<std::string>()->default_value("0"))("vessel",
+        "serve only this vessel id (default: every vessel)",
+        cxxopts::value<std::string>()->default_value(""))("config",
+        "ship file, TOML (default: the built-in 9.45 m boat of the paper)",
+        cxxopts::value<std::string>()->default_value(""))("log-level",
+        "trace, debug, info, warn, error, critical or off",
+        cxxopts::value<std::string>()->default_value("info"))("h,help", "print this help and exit");
+}
+
+common_flags read_common_flags(const cxxopts::ParseResult& result)
+{
+    common_flags f;
+    f.domain = static_cast<int>(
+        common::parse_integer(result["domain"].as<std::string>(), "--domain", 0, 232));
+    f.vessel = result["vessel"].as<std::string>();
+    if (f.vessel.size() > 31) {
+        throw common::input_error("--vessel: '" + f.vessel + "' is longer than 31 characters");
+    }
+    f.config = result["config"].as<std::string>();
+    f.log_level = result["log-level"].as<std::string>();
+    static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+    bool known = false;
+    for (const char* l : levels) {
+        known |= f.log_level == l;
+    }
+    if (!known) {
+        throw common::input_error("--log-level: '" + f.log_level
+            + "' is not one of trace, debug, info, warn, error, critical, "
+              "off");
+    }
+    return f;
+}
+
+void setup_logging(const std::string& name, const std::string& level)
+{
+    auto logger = spdlog::stderr_color_mt(name);
+    logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+    logger->set_level(spdlog::level::from_str(level));
+    logger->flush_on(spdlog::level::warn);
+    spdlog::set_default_logger(logger);
+}
+
+dynamics::ship_params load_ship(const std::string& path)
+{
+    if (path.empty()) {
+        return dynamics::ship_params{};
+    }
+    return config::load_ship_file(path);
+}
+
+int guarded_main(const char* prog, const std::function<int()>& body)
+{
+    try {
+        return body();
+    } catch (const common::input_error& e) {
+        std::fprintf(stderr, "%s: %s\n", prog, e.what());
+        return common::exit_usage;
+    } catch (const cxxopts::exceptions::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", prog, e.what());
+        return common::exit_usage;
+    } catch (const std::exception& e) {
+        spdlog::default_logger_raw()->flush();
+        std::fprintf(stderr, "%s: %s\n", prog, e.what());
+        return common::exit_failure;
+    }
+}
+
+} // namespace harbour::node

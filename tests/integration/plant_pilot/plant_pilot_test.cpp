@@ -1,0 +1,455 @@
+// The run protocol across real processes: harbour-plant and harbour-pilot started as children,
+// a test-side participant publishing DockingGoal + RunControl as the CLI does.
+
+#include "child_process.hpp"
+#include "harbour/dds/dds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dds = harbour::dds;
+using harbour::test::child_process;
+using namespace std::chrono_literals;
+using steady = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+std::string out_path(const std::string& name)
+{
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return std::string(HARBOUR_TEST_OUT_DIR) + "/" + info->name() + "_" + name + ".log";
+}
+
+std::unique_ptr<child_process> start_plant(int domain, std::vector<std::string> extra = {})
+{
+    std::vector<std::string> argv{HARBOUR_PLANT_EXE, "--domain", std::to_string(domain)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<child_process>(argv, out_path("plant"));
+}
+
+std::unique_ptr<child_process> start_pilot(int domain, std::vector<std::string> extra = {})
+{
+    std::vector<std::string> argv{HARBOUR_PILOT_EXE, "--domain", std::to_string(domain)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<child_process>(argv, out_path("pilot"));
+}
+
+struct run_spec {
+    std::string vessel = "boat1";
+    std::uint32_t run_id = 1;
+    double heading_deg = 0;
+    double u0 = 0; // initial surge (m/s)
+    harbour_msg_StepMode mode = harbour_msg_MODE_LOCKSTEP;
+    double warp = 1.0;
+    double time_limit_s = 400;
+    double step_timeout_s = 2.0;
+    std::string commander = "pilot";
+};
+
+// The CLI's side of the protocol, with readers that record what the processes said.
+class harness {
+public:
+    explicit harness(int domain, bool with_command_writer = false)
+        : pp_(domain)
+        , t_goal_(pp_)
+        , t_control_(pp_)
+        , t_event_(pp_)
+        , t_state_(pp_)
+        , t_command_(pp_)
+        , w_goal_(pp_, t_goal_, dds::qos::latched())
+        , w_control_(pp_, t_control_, dds::qos::latched())
+        , r_event_(pp_, t_event_, dds::qos::events())
+        , r_state_(pp_, t_state_, dds::qos::state_stream())
+        , c_event_(r_event_)
+        , c_state_(r_state_)
+        , ws_(pp_)
+    {
+        ws_.attach(c_event_, 1);
+        ws_.attach(c_state_, 2);
+        if (with_command_writer) {
+            w_command_.emplace(pp_, t_command_, dds::qos::state_stream());
+        }
+    }
+
+    void start(const run_spec& r)
+    {
+        harbour_msg_DockingGoal g{};
+        dds::set_string(g.vessel_id, r.vessel);
+        g.run_id = r.run_id;
+        g.x = 75.0;
+        g.y = 35.0;
+        g.psi = 15.0 * deg;
+        g.tolerance = 0.05;
+        w_goal_.write(g);
+        harbour_msg_RunControl c{};
+        dds::set_string(c.vessel_id, r.vessel);
+        c.run_id = r.run_id;
+        c.action = harbour_msg_ACTION_START;
+        c.psi0 = r.heading_deg * deg;
+        c.u0 = r.u0;
+        c.condition = harbour_msg_CONDITION_CALM;
+        dds::set_string(c.waves.model, "calm");
+        c.seed = 1;
+        c.dt = 0.1;
+        c.substeps = 10;
+        c.mode = r.mode;
+        c.warp = r.warp;
+        c.time_limit_s = r.time_limit_s;
+        c.step_timeout_s = r.step_timeout_s;
+        dds::set_string(c.commander, r.commander);
+        w_control_.write(c);
+    }
+
+    void command(
+        const std::string& vessel, std::uint32_t run, long long step, double rudder, double rpm)
+    {
+        harbour_msg_ShipCommand c{};
+        dds::set_string(c.vessel_id, vessel);
+        c.run_id = run;
+        c.step = step;
+        c.rudder = rudder;
+        c.rpm = rpm;
+        w_command_->write(c);
+    }
+
+    // Pumps the readers until pred() holds or the timeout passes.
+    template <class P> bool pump_until(P pred, std::chrono::milliseconds timeout)
+    {
+        const auto deadline = steady::now() + timeout;
+        for (;;) {
+            drain();
+            if (pred()) {
+                return true;
+            }
+            const auto now = steady::now();
+            if (now >= deadline) {
+                return false;
+            }
+            ws_.wait(deadline - now);
+        }
+    }
+
+    std::optional<harbour_msg_RunEvent> terminal(const std::string& vessel, std::uint32_t run) const
+    {
+        for (const auto& e : events_) {
+            if (dds::get_string(e.vessel_id) == vessel && e.run_id == run
+                && e.kind != harbour_msg_EVENT_STARTED) {
+                return e;
+            }
+        }
+        return std::nullopt;
+    }
+
+    std::optional<harbour_msg_RunEvent> wait_terminal(
+        const std::string& vessel, std::uint32_t run, std::chrono::milliseconds timeout)
+    {
+        pump_until([&] { return terminal(vessel, run).has_value(); }, timeout);
+        return terminal(vessel, run);
+    }
+
+    std::vector<harbour_msg_ShipState> states(const std::string& vessel, std::uint32_t run) const
+    {
+        std::vector<harbour_msg_ShipState> out;
+        for (const auto& s : states_) {
+            if (dds::get_string(s.vessel_id) == vessel && s.run_id == run) {
+                out.push_back(s);
+            }
+        }
+        return out;
+    }
+
+    const std::vector<harbour_msg_RunEvent>& events() const { return events_; }
+
+private:
+    void drain()
+    {
+        r_event_.take(events_);
+        r_state_.take(states_);
+    }
+
+    dds::participant pp_;
+    dds::topic<harbour_msg_DockingGoal> t_goal_;
+    dds::topic<harbour_msg_RunControl> t_control_;
+    dds::topic<harbour_msg_RunEvent> t_event_;
+    dds::topic<harbour_msg_ShipState> t_state_;
+    dds::topic<harbour_msg_ShipCommand> t_command_;
+    dds::writer<harbour_msg_DockingGoal> w_goal_;
+    dds::writer<harbour_msg_RunControl> w_control_;
+    dds::reader<harbour_msg_RunEvent> r_event_;
+    dds::reader<harbour_msg_ShipState> r_state_;
+    std::optional<dds::writer<harbour_msg_ShipCommand>> w_command_;
+    dds::read_condition c_event_;
+    dds::read_condition c_state_;
+    dds::waitset ws_;
+    std::vector<harbour_msg_RunEvent> events_;
+    std::vector<harbour_msg_ShipState> states_;
+};
+
+} // namespace
+
+TEST(plant_pilot, calm_campaign_docks_all_13_headings)
+{
+    constexpr int domain = 20;
+    auto plant = start_plant(domain, {"--min-state-readers", "2"}); // pilot + this test
+    auto pilot = start_pilot(domain);
+    harness h(domain);
+    const auto t0 = steady::now();
+    std::uint32_t run = 0;
+    for (int heading = -90; heading <= 90; heading += 15) {
+        run_spec r;
+        r.run_id = ++run;
+        r.heading_deg = heading;
+        h.start(r);
+        const auto e = h.wait_terminal("boat1", r.run_id, 30s);
+        ASSERT_TRUE(e.has_value()) << "no terminal event for heading " << heading;
+        EXPECT_EQ(e->kind, harbour_msg_EVENT_DOCKED)
+            << "heading " << heading << ": " << dds::event_kind_name(e->kind) << " "
+            << dds::get_string(e->reason);
+        EXPECT_EQ(dds::get_string(e->origin), "pilot");
+        EXPECT_GE(e->t, 105.0) << "heading " << heading;
+        EXPECT_LT(e->t, 204.0) << "heading " << heading;
+        EXPECT_LE(std::abs(e->x - 75.0), 3.75);
+        EXPECT_LE(std::abs(e->y - 35.0), 1.75);
+        EXPECT_LE(std::abs(e->psi - 15.0 * deg), 0.75 * deg);
+        // The log is deterministic: states 0..k+1, every step once, in order.
+        ASSERT_TRUE(h.pump_until(
+            [&] {
+                return h.states("boat1", r.run_id).size() >= static_cast<std::size_t>(e->step + 2);
+            },
+            5s));
+        const auto states = h.states("boat1", r.run_id);
+        ASSERT_EQ(states.size(), static_cast<std::size_t>(e->step + 2)) << "heading " << heading;
+        for (std::size_t k = 0; k < states.size(); ++k) {
+            ASSERT_EQ(states[k].step, static_cast<long long>(k));
+        }
+    }
+    const double wall_s = std::chrono::duration<double>(steady::now() - t0).count();
+    std::printf("13 calm runs through plant + pilot processes in %.2f s wall\n", wall_s);
+    plant->signal(SIGTERM);
+    pilot->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0) << plant->output();
+    EXPECT_EQ(pilot->wait_exit(5s), 0) << pilot->output();
+    EXPECT_NE(plant->output().find("plant summary: runs 13 started (13 ended by commander"),
+        std::string::npos)
+        << plant->output();
+    EXPECT_NE(pilot->output().find("pilot summary: runs 13 (docked 13"), std::string::npos)
+        << pilot->output();
+}
+
+TEST(plant_pilot, killed_pilot_in_lockstep_aborts_naming_it)
+{
+    constexpr int domain = 21;
+    auto plant = start_plant(domain);
+    auto pilot = start_pilot(domain);
+    harness h(domain);
+    run_spec r;
+    r.step_timeout_s = 1.0;
+    r.heading_deg = 30;
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).size() >= 100; }, 20s));
+    pilot->signal(SIGKILL);
+    const auto killed = steady::now();
+    const auto e = h.wait_terminal("boat1", 1, 10s);
+    const double after_s = std::chrono::duration<double>(steady::now() - killed).count();
+    ASSERT_TRUE(e.has_value()) << plant->output();
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_ABORTED);
+    EXPECT_EQ(dds::get_string(e->origin), "plant");
+    const std::string reason(dds::get_string(e->reason));
+    EXPECT_NE(reason.find("no ShipCommand from 'pilot' for step " + std::to_string(e->step)
+                  + " within 1.0 s"),
+        std::string::npos)
+        << reason;
+    // Within the step timeout (plus scheduling slack), never a hang.
+    EXPECT_LT(after_s, 1.0 + 0.5) << reason;
+    EXPECT_GE(after_s, 0.5) << "aborted before the step timeout could have passed";
+    const auto states = h.states("boat1", 1);
+    EXPECT_EQ(states.back().step, e->step);
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+    EXPECT_NE(plant->output().find("1 aborted"), std::string::npos) << plant->output();
+}
+
+TEST(plant_pilot, killed_pilot_in_real_time_gives_rpm_0_via_liveliness)
+{
+    constexpr int domain = 22;
+    auto plant = start_plant(domain);
+    auto pilot = start_pilot(domain);
+    harness h(domain);
+    run_spec r;
+    r.mode = harbour_msg_MODE_REALTIME;
+    r.warp = 4.0; // 40 steps per wall second
+    r.step_timeout_s = 30; // staleness alone would take 30 s: only liveliness can be quick
+    r.heading_deg = 60;    // about the LOS course from (0, 0), at the cruise speed of 600 rpm
+    r.u0 = 1.0;
+    h.start(r);
+    ASSERT_TRUE(plant->wait_output("commands from 'pilot' in force", 10s)) << plant->output();
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            const auto s = h.states("boat1", 1);
+            return !s.empty() && s.back().t >= 10.0;
+        },
+        20s));
+    pilot->signal(SIGKILL);
+    const auto killed = steady::now();
+    const auto said = plant->wait_output("lost (liveliness): rpm 0", 3s);
+    ASSERT_TRUE(said.has_value()) << plant->output();
+    const double after_s = std::chrono::duration<double>(*said - killed).count();
+    std::printf("rpm 0 said %.3f s after SIGKILL of the pilot\n", after_s);
+    EXPECT_LT(after_s, 0.5);
+    // And the boat does slow down: surge speed falls over the next 10 s of sim time.
+    const double t_kill = h.states("boat1", 1).back().t;
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).back().t >= t_kill + 10.0; }, 10s));
+    const auto states = h.states("boat1", 1);
+    double u_at_kill = 0, u_later = 0;
+    for (const auto& s : states) {
+        if (s.t <= t_kill + 1.0) {
+            u_at_kill = s.u;
+        }
+        u_later = s.u;
+    }
+    EXPECT_GT(u_at_kill, 0.8);
+    EXPECT_LT(u_later, 0.8 * u_at_kill);
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+    EXPECT_EQ(h.terminal("boat1", 1).has_value(), false) << "the run goes on, at rpm 0";
+}
+
+TEST(plant_pilot, non_finite_command_is_rejected_and_counted)
+{
+    constexpr int domain = 23;
+    auto plant = start_plant(domain);
+    harness h(domain, true); // the test is the commander
+    run_spec r;
+    r.commander = "test";
+    r.step_timeout_s = 0.5;
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).size() == 1; }, 10s))
+        << plant->output();
+    // A NaN answer is not an answer: step 0 is still waiting, then a valid one moves it on.
+    h.command("boat1", 1, 0, std::nan(""), 600);
+    h.command("boat1", 1, 0, 0.1, std::numeric_limits<double>::infinity());
+    h.command("boat1", 1, 0, 0.1, 600);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).size() == 2; }, 5s))
+        << plant->output();
+    const auto s1 = h.states("boat1", 1)[1];
+    EXPECT_EQ(s1.step, 1);
+    EXPECT_TRUE(std::isfinite(s1.x) && std::isfinite(s1.u) && std::isfinite(s1.r));
+    EXPECT_GT(s1.u, 0.0); // the valid 600 rpm was integrated
+    // Only NaN for step 1: the run aborts at the step timeout and says why.
+    h.command("boat1", 1, 1, std::nan(""), std::nan(""));
+    const auto e = h.wait_terminal("boat1", 1, 5s);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_ABORTED);
+    const std::string reason(dds::get_string(e->reason));
+    EXPECT_NE(reason.find("no valid ShipCommand from 'test' for step 1"), std::string::npos)
+        << reason;
+    EXPECT_NE(reason.find("1 non-finite rejected"), std::string::npos) << reason;
+    EXPECT_EQ(h.states("boat1", 1).size(), 2u); // nothing integrated after the NaN
+    plant->signal(SIGINT);
+    ASSERT_EQ(plant->wait_exit(5s), 0);
+    EXPECT_NE(plant->output().find("non-finite 3)"), std::string::npos) << plant->output();
+}
+
+TEST(plant_pilot, two_vessels_at_once)
+{
+    constexpr int domain = 24;
+    auto plant = start_plant(domain);
+    auto pilot = start_pilot(domain);
+    harness h(domain);
+    run_spec a;
+    a.vessel = "alpha";
+    a.run_id = 5;
+    a.heading_deg = -45;
+    run_spec b;
+    b.vessel = "bravo";
+    b.run_id = 9;
+    b.heading_deg = 60;
+    h.start(a);
+    h.start(b);
+    const auto ea = h.wait_terminal("alpha", 5, 30s);
+    const auto eb = h.wait_terminal("bravo", 9, 30s);
+    ASSERT_TRUE(ea && eb) << plant->output();
+    EXPECT_EQ(ea->kind, harbour_msg_EVENT_DOCKED);
+    EXPECT_EQ(eb->kind, harbour_msg_EVENT_DOCKED);
+    // Each vessel has its own trajectory (different headings → different docking times).
+    EXPECT_NE(ea->step, eb->step);
+}
+
+TEST(plant_pilot, superseding_start_and_stop)
+{
+    constexpr int domain = 25;
+    auto plant = start_plant(domain);
+    auto pilot = start_pilot(domain);
+    harness h(domain);
+    run_spec r1;
+    r1.run_id = 1;
+    r1.mode = harbour_msg_MODE_REALTIME; // slow, so it is surely still active
+    h.start(r1);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).size() >= 3; }, 10s));
+    run_spec r2 = r1;
+    r2.run_id = 2;
+    h.start(r2);
+    const auto e1 = h.wait_terminal("boat1", 1, 5s);
+    ASSERT_TRUE(e1.has_value());
+    EXPECT_EQ(e1->kind, harbour_msg_EVENT_ABORTED);
+    EXPECT_EQ(dds::get_string(e1->reason), "superseded by run 2");
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 2).size() >= 3; }, 10s));
+    // TIMEOUT is the plant's own ending: a lockstep run with a short time limit.
+    run_spec r3;
+    r3.run_id = 3;
+    r3.time_limit_s = 5.0;
+    h.start(r3);
+    const auto e2 = h.wait_terminal("boat1", 2, 5s);
+    ASSERT_TRUE(e2.has_value());
+    EXPECT_EQ(e2->kind, harbour_msg_EVENT_ABORTED);
+    const auto e3 = h.wait_terminal("boat1", 3, 10s);
+    ASSERT_TRUE(e3.has_value());
+    EXPECT_EQ(e3->kind, harbour_msg_EVENT_TIMEOUT);
+    EXPECT_EQ(e3->step, 50);
+    EXPECT_DOUBLE_EQ(e3->t, 5.0);
+}
+
+TEST(plant_pilot, flags_files_and_signals)
+{
+    for (const char* exe : {HARBOUR_PLANT_EXE, HARBOUR_PILOT_EXE}) {
+        const std::string prog = std::string(exe).substr(std::string(exe).rfind('/') + 1);
+        {
+            child_process p({exe, "--help"}, out_path("help"));
+            EXPECT_EQ(p.wait_exit(5s), 0);
+            EXPECT_NE(p.output().find("--domain"), std::string::npos);
+            EXPECT_NE(p.output().find("--log-level"), std::string::npos);
+        }
+        const std::vector<std::vector<std::string>> bad{
+            {"--bogus"},
+            {"--domain", "999"},
+            {"--domain", "x"},
+            {"--log-level", "loud"},
+            {"--config", "/nonexistent/ship.toml"},
+            {"stray"},
+        };
+        for (const auto& args : bad) {
+            std::vector<std::string> argv{exe};
+            argv.insert(argv.end(), args.begin(), args.end());
+            child_process p(argv, out_path("bad"));
+            EXPECT_EQ(p.wait_exit(5s), 2) << prog << " " << args[0];
+            const std::string out = p.output();
+            EXPECT_EQ(out.rfind(prog + ": ", 0), 0u) << out;
+            EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+        }
+        child_process p({exe, "--domain", "26"}, out_path("term"));
+        ASSERT_TRUE(p.wait_output("on domain 26", 10s)) << p.output();
+        p.signal(SIGTERM);
+        EXPECT_EQ(p.wait_exit(5s), 0) << p.output();
+        EXPECT_NE(p.output().find("summary"), std::string::npos) << p.output();
+    }
+}
