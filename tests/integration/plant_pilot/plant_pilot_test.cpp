@@ -54,6 +54,7 @@ struct run_spec {
     double time_limit_s = 400;
     double step_timeout_s = 2.0;
     std::string commander = "pilot";
+    bool waves = false;
 };
 
 // The CLI's side of the protocol, with readers that record what the processes said.
@@ -81,6 +82,21 @@ public:
         }
     }
 
+    // Makes this participant a wave provider as well.
+    void provide_waves() { w_wave_.emplace(pp_, t_wave_, dds::qos::state_stream()); }
+
+    void wave(const std::string& vessel, std::uint32_t run, long long step, double x_n,
+        double eta_surge_m)
+    {
+        harbour_msg_WaveForce w{};
+        dds::set_string(w.vessel_id, vessel);
+        w.run_id = run;
+        w.step = step;
+        w.x_n = x_n;
+        w.eta_surge_m = eta_surge_m;
+        w_wave_->write(w);
+    }
+
     void start(const run_spec& r)
     {
         harbour_msg_DockingGoal g{};
@@ -97,8 +113,8 @@ public:
         c.action = harbour_msg_ACTION_START;
         c.psi0 = r.heading_deg * deg;
         c.u0 = r.u0;
-        c.condition = harbour_msg_CONDITION_CALM;
-        dds::set_string(c.waves.model, "calm");
+        c.condition = r.waves ? harbour_msg_CONDITION_WAVES : harbour_msg_CONDITION_CALM;
+        dds::set_string(c.waves.model, r.waves ? "regular" : "calm");
         c.seed = 1;
         c.dt = 0.1;
         c.substeps = 10;
@@ -183,11 +199,13 @@ private:
     dds::topic<harbour_msg_RunEvent> t_event_;
     dds::topic<harbour_msg_ShipState> t_state_;
     dds::topic<harbour_msg_ShipCommand> t_command_;
+    dds::topic<harbour_msg_WaveForce> t_wave_{pp_};
     dds::writer<harbour_msg_DockingGoal> w_goal_;
     dds::writer<harbour_msg_RunControl> w_control_;
     dds::reader<harbour_msg_RunEvent> r_event_;
     dds::reader<harbour_msg_ShipState> r_state_;
     std::optional<dds::writer<harbour_msg_ShipCommand>> w_command_;
+    std::optional<dds::writer<harbour_msg_WaveForce>> w_wave_;
     dds::read_condition c_event_;
     dds::read_condition c_state_;
     dds::waitset ws_;
@@ -289,7 +307,7 @@ TEST(plant_pilot, killed_pilot_in_real_time_gives_rpm_0_via_liveliness)
     r.mode = harbour_msg_MODE_REALTIME;
     r.warp = 4.0; // 40 steps per wall second
     r.step_timeout_s = 30; // staleness alone would take 30 s: only liveliness can be quick
-    r.heading_deg = 60;    // about the LOS course from (0, 0), at the cruise speed of 600 rpm
+    r.heading_deg = 60; // about the LOS course from (0, 0), at the cruise speed of 600 rpm
     r.u0 = 1.0;
     h.start(r);
     ASSERT_TRUE(plant->wait_output("commands from 'pilot' in force", 10s)) << plant->output();
@@ -358,6 +376,50 @@ TEST(plant_pilot, non_finite_command_is_rejected_and_counted)
     plant->signal(SIGINT);
     ASSERT_EQ(plant->wait_exit(5s), 0);
     EXPECT_NE(plant->output().find("non-finite 3)"), std::string::npos) << plant->output();
+}
+
+TEST(plant_pilot, waves_wait_for_wave_force_and_use_it)
+{
+    constexpr int domain = 27;
+    auto plant = start_plant(domain);
+    harness h(domain, true); // commander and wave provider
+    h.provide_waves();
+    run_spec r;
+    r.commander = "test";
+    r.waves = true;
+    r.step_timeout_s = 1.0;
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).size() == 1; }, 10s))
+        << plant->output();
+    // The command alone does not move a step in waves: WaveForce(0) is awaited too.
+    h.command("boat1", 1, 0, 0.0, 0.0);
+    EXPECT_FALSE(h.pump_until([&] { return h.states("boat1", 1).size() > 1; }, 300ms));
+    // A mean surge force of m·1 m/s² and a wave-frequency surge displacement of 0.3 m.
+    const double mass_kg = 1025.0 * 5.172;
+    h.wave("boat1", 1, 0, mass_kg * 1.0, 0.3);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 1).size() == 2; }, 5s))
+        << plant->output();
+    const auto s1 = h.states("boat1", 1)[1];
+    EXPECT_NEAR(s1.u, 0.1, 0.005); // u̇ ≈ 1 m/s² over 0.1 s, no thrust
+    EXPECT_NEAR(s1.x, 0.005 + 0.3, 0.002); // ½·a·dt² of motion plus the superposed 0.3 m
+    EXPECT_NEAR(s1.y, 0.0, 1e-9);
+    // Step 1: the wave force comes, the command does not → ABORTED naming the commander only.
+    h.wave("boat1", 1, 1, 0.0, 0.0);
+    const auto e = h.wait_terminal("boat1", 1, 5s);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_ABORTED);
+    EXPECT_EQ(dds::get_string(e->reason), "no ShipCommand from 'test' for step 1 within 1.0 s");
+    // Run 2: the command comes, the wave force does not → ABORTED naming the wave provider.
+    run_spec r2 = r;
+    r2.run_id = 2;
+    h.start(r2);
+    ASSERT_TRUE(h.pump_until([&] { return h.states("boat1", 2).size() == 1; }, 10s));
+    h.command("boat1", 2, 0, 0.0, 300.0);
+    const auto e2 = h.wait_terminal("boat1", 2, 5s);
+    ASSERT_TRUE(e2.has_value());
+    EXPECT_EQ(e2->kind, harbour_msg_EVENT_ABORTED);
+    EXPECT_EQ(
+        dds::get_string(e2->reason), "no WaveForce from the wave provider for step 0 within 1.0 s");
 }
 
 TEST(plant_pilot, two_vessels_at_once)
