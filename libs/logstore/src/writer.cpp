@@ -70,6 +70,7 @@ writer::writer(const std::string& path, writer_options options)
           statement(db_, "SELECT COUNT(*), MAX(step) FROM commands WHERE run_id = ?"),
           statement(db_, "SELECT COUNT(*), MAX(step) FROM wave_forces WHERE run_id = ?")}
     , set_steps_gaps_(db_, "UPDATE runs SET steps = ?, gaps = ? WHERE run_id = ?")
+    , find_event_(db_, "SELECT 1 FROM events WHERE run_id = ? AND kind = ? AND step = ?")
 {
 }
 
@@ -252,6 +253,15 @@ void writer::add_event(const event_row& e, const std::string& vessel_id)
 {
     begin_batch();
     ensure_run(e.run_id, vessel_id);
+    // RunEvents are TRANSIENT_LOCAL: a restarted logger receives the old ones again.
+    find_event_.bind(1, e.run_id).bind(2, std::string_view(e.kind)).bind(3, e.step);
+    const bool seen = find_event_.step();
+    find_event_.reset();
+    if (seen) {
+        ++counters_.duplicates;
+        after_add();
+        return;
+    }
     insert_event_.bind(1, e.run_id)
         .bind(2, std::string_view(e.kind))
         .bind(3, e.step)

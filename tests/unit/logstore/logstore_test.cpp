@@ -246,13 +246,19 @@ TEST_F(logstore_test, a_repeated_start_keeps_the_outcome)
         write_docked_run(w, 1, 10);
     }
     {
-        // A restarted logger receives the TRANSIENT_LOCAL RunControl of the last run again.
+        // A restarted logger receives the TRANSIENT_LOCAL RunControl of the last run again,
+        // and the RunEvent history.
         ls::writer w(db());
         w.begin_run(make_run(1, 0.5));
+        w.add_event({1, ls::event_started, 0, 0.0, 0, 0, 0.5, 0, 0, 0, "plant", ""});
+        w.add_event({1, ls::outcome_docked, 9, 0.9, 0, 0, 0, 0, 0, 0, "pilot", "docked"});
+        EXPECT_EQ(w.counters().duplicates, 2);
+        EXPECT_EQ(w.counters().events, 0);
     }
     ls::reader r(db());
     EXPECT_EQ(r.run(1)->outcome.value_or(""), "DOCKED");
     EXPECT_EQ(r.steps(1).size(), 11u);
+    EXPECT_EQ(r.events(1).size(), 2u);
 }
 
 TEST_F(logstore_test, reopened_database_keeps_committed_runs_and_appends)

@@ -56,8 +56,10 @@ public:
     void add_state(const state_row& s, const std::string& vessel_id = {});
     void add_command(const command_row& c, const std::string& vessel_id = {});
     void add_wave(const wave_row& w, const std::string& vessel_id = {});
-    // Stores the event; the first terminal one (DOCKED, TIMEOUT, ABORTED, FAULT; STOPPED only
-    // while nothing else came) sets the run's outcome, time_s, reason. Commits at once.
+    // Stores the event (an event of the same run, kind and step already logged is a duplicate:
+    // a restarted logger receives the TRANSIENT_LOCAL history again); the first terminal one
+    // (DOCKED, TIMEOUT, ABORTED, FAULT; STOPPED only while nothing else came) sets the run's
+    // outcome, time_s, reason. Commits at once.
     void add_event(const event_row& e, const std::string& vessel_id = {});
 
     // Commits when the batch interval has passed since the batch began. Call it from the
@@ -93,6 +95,7 @@ private:
     statement set_outcome_;
     statement count_stream_[3];
     statement set_steps_gaps_;
+    statement find_event_;
 
     bool in_batch_ = false;
     std::size_t pending_ = 0;

@@ -1,0 +1,54 @@
+#pragma once
+// The logger: subscribes to every harbour topic and records every sample in the SQLite run log
+// (libs/logstore, docs/logging.md). Loses nothing it receives: batched commits every 100 ms, at
+// every terminal RunEvent, right after any sample of a run that already ended, and at shutdown.
+// Gaps in a run's step sequence are reported (spdlog warning) and counted in runs.gaps.
+
+#include "harbour/dds/dds.hpp"
+#include "harbour/logstore/writer.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace harbour::logger {
+
+struct logger_options {
+    dds_domainid_t domain = 0;
+    std::string vessel; // record only this vessel id; empty: every vessel
+    std::string db_path; // the log database (created when missing)
+    logstore::writer_options batching{};
+};
+
+// What a user of the logger cares about; summary() prints them on one line.
+struct logger_counters {
+    std::uint64_t states = 0, commands = 0, waves = 0, events = 0, controls = 0, goals = 0;
+    std::uint64_t ignored = 0; // run_id 0, negative step, other vessel
+    std::uint64_t gaps = 0; // gaps reported (each may span several steps)
+    std::uint64_t missing_steps = 0;
+};
+
+class logger_node {
+public:
+    // Opens the database and creates the participant, topics and readers. Throws
+    // logstore::bad_database (a damaged --db file), dds::error.
+    explicit logger_node(logger_options options);
+    ~logger_node();
+    logger_node(const logger_node&) = delete;
+    logger_node& operator=(const logger_node&) = delete;
+
+    // Records until stop() or the wake guard; then takes what is left and commits it.
+    void run();
+    void stop();
+    // The guard condition that wakes run(): register it with dds::shutdown_signals::notify.
+    const dds::guard_condition& wake_guard() const;
+
+    const logger_counters& counters() const;
+    std::string summary() const;
+
+private:
+    struct impl;
+    std::unique_ptr<impl> impl_;
+};
+
+} // namespace harbour::logger
