@@ -113,9 +113,9 @@ TEST(Symmetry, StraightAheadStaysStraight)
 
 // rpm 0: the boat only slows down. Straight: u falls monotonically and never reverses. From the
 // steady turns a docking pilot uses (|δ| ≤ 20°), the speed over ground and the kinetic energy
-// fall at every step. From a full-lock (35°) turn, where r' = rL/U exceeds 1, the paper's
-// coefficients are not dissipative in every direction (docs/model.md, "Passivity"): the speed
-// over ground rises by up to 6.5 % in the first seconds, then the boat slows for good.
+// fall at every step. In a full-lock (35°) turn the paper's coefficients drive the midship
+// point astern, where their even surge terms push rather than brake (docs/model.md,
+// "Passivity"): the speed over ground rises by up to 6.5 % for a second, then decays for good.
 TEST(Coasting, OnlySlows)
 {
     plant_model model{ship_params{}};
