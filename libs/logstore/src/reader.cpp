@@ -118,6 +118,13 @@ std::vector<step_row> reader::steps(std::int64_t run_id) const
     return out;
 }
 
+std::optional<std::int64_t> reader::last_state_step(std::int64_t run_id) const
+{
+    statement q(db_, "SELECT MAX(step) FROM states WHERE run_id = ?");
+    q.bind(1, run_id);
+    return q.step() ? q.column_opt_int(0) : std::nullopt;
+}
+
 bool reader::has_waves(std::int64_t run_id) const
 {
     statement q(db_, "SELECT EXISTS (SELECT 1 FROM wave_forces WHERE run_id = ?)");

@@ -28,6 +28,9 @@ public:
     // The run's states in step order, each with the command and wave force of the same step
     // (left joins: a state without a command keeps an empty `command`).
     std::vector<step_row> steps(std::int64_t run_id) const;
+    // The largest state step committed for a run (empty when none): a cheap way to see how far
+    // the logger has got while it writes.
+    std::optional<std::int64_t> last_state_step(std::int64_t run_id) const;
     // True when the run logged at least one WaveForce.
     bool has_waves(std::int64_t run_id) const;
     std::vector<event_row> events(std::int64_t run_id) const;
