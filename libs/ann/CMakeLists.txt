@@ -1,7 +1,7 @@
 # harbour::ann — the MLP, its trainer (sklearn-compatible Adam), the model file, the grid search.
 # Pure C++ on Eigen; no DDS, no database.
 harbour_add_library(ann
-  SOURCES src/random.cpp src/mlp.cpp src/train.cpp src/kernels.cpp src/model.cpp src/fit.cpp
+  SOURCES src/random.cpp src/mlp.cpp src/train.cpp src/kernels.cpp src/model.cpp src/fit.cpp src/features.cpp
   DEPS harbour::common Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 # The inner loops: no contraction of a·b + c into FMA, so that every ISA level of kernels.cpp
 # (baseline, AVX2, AVX-512; see kernels.hpp) rounds identically and a seed gives one model on
