@@ -22,6 +22,7 @@ int main(int argc, char** argv)
             "commander name: origin of its RunEvents, matched against "
             "RunControl.commander",
             cxxopts::value<std::string>()->default_value("pilot"));
+        harbour::node::add_dispatch_flag(options);
         const auto result = options.parse(argc, argv);
         if (result.count("help") != 0) {
             std::printf("%s\n", options.help().c_str());
@@ -43,6 +44,7 @@ int main(int argc, char** argv)
             throw harbour::common::input_error("--name: must be 1..31 characters");
         }
         opt.source = harbour::commander::command_source::pilot;
+        opt.listener_dispatch = harbour::node::read_dispatch_listener(result);
         harbour::node::setup_logging(opt.name, flags.log_level);
 
         const harbour::guidance::pilot_gains gains;

@@ -22,6 +22,7 @@ int main(int argc, char** argv)
             "lockstep: publish ShipState(0) only once this many ShipState readers are matched "
             "(2 when a logger must see step 0 too)",
             cxxopts::value<std::string>()->default_value("1"));
+        harbour::node::add_dispatch_flag(options);
         const auto result = options.parse(argc, argv);
         if (result.count("help") != 0) {
             std::printf("%s\n", options.help().c_str());
@@ -42,6 +43,9 @@ int main(int argc, char** argv)
         }
         opt.min_state_readers = static_cast<std::uint32_t>(harbour::common::parse_integer(
             result["min-state-readers"].as<std::string>(), "--min-state-readers", 1, 1000));
+        opt.dispatch = harbour::node::read_dispatch_listener(result)
+            ? harbour::plant::dispatch::listener
+            : harbour::plant::dispatch::waitset;
         harbour::node::setup_logging(opt.name, flags.log_level);
 
         harbour::dds::shutdown_signals signals;

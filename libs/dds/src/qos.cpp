@@ -122,6 +122,13 @@ qos_profile state_stream()
     return q;
 }
 
+qos_profile state_stream_nonblocking()
+{
+    qos_profile q = state_stream();
+    q.reliable(std::chrono::nanoseconds(0));
+    return q;
+}
+
 qos_profile latched()
 {
     qos_profile q;
@@ -133,6 +140,13 @@ qos_profile events()
 {
     qos_profile q;
     q.reliable().keep_all().transient_local(event_history_depth);
+    return q;
+}
+
+qos_profile events_nonblocking()
+{
+    qos_profile q = events();
+    q.reliable(std::chrono::nanoseconds(0));
     return q;
 }
 

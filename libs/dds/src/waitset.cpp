@@ -3,6 +3,7 @@
 #include "harbour/dds/topic.hpp"
 
 #include <algorithm>
+#include <new>
 
 namespace harbour::dds {
 
@@ -122,6 +123,34 @@ bool wait_for_match(
             return ok;
         }
     }
+}
+
+namespace {
+extern "C" void data_available_trampoline(dds_entity_t, void* arg)
+{
+    auto* slot = static_cast<callback_slot*>(arg);
+    try {
+        slot->fn();
+    } catch (...) {
+        // Never let an exception unwind through Cyclone's C code.
+        std::lock_guard lock(slot->mutex);
+        if (!slot->error) {
+            slot->error = std::current_exception();
+        }
+    }
+}
+} // namespace
+
+void set_data_available(dds_entity_t reader, callback_slot* slot)
+{
+    dds_listener_t* l = dds_create_listener(slot);
+    if (l == nullptr) {
+        throw std::bad_alloc();
+    }
+    dds_lset_data_available(l, data_available_trampoline);
+    const dds_return_t rc = dds_set_listener(reader, l);
+    dds_delete_listener(l);
+    check(rc, "dds_set_listener");
 }
 
 std::vector<dds_guid_t> matched_participants(dds_entity_t ent, bool is_writer)

@@ -9,8 +9,10 @@
 
 #include <atomic>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 namespace harbour::commander {
@@ -96,6 +98,11 @@ struct commander_node::impl {
     dds::waitset ws;
     std::vector<std::function<void()>> extras;
     std::atomic<bool> stop_requested{false};
+    // Guards everything below and the policy: the loop thread and the receive callback use it.
+    std::mutex mutex;
+    std::string fatal; // an exception from the receive callback, rethrown by run()
+    // Every ShipCommand and RunEvent leaves through it, in order, without ever blocking.
+    dds::outbox out;
     commander_counters counters;
     std::vector<std::unique_ptr<vessel>> vessels;
     std::vector<harbour_msg_ShipState> latest; // per wake: newest state per vessel to answer
@@ -112,8 +119,8 @@ struct commander_node::impl {
         , r_state(pp, t_state, dds::qos::state_stream())
         , r_goal(pp, t_goal, dds::qos::latched())
         , r_control(pp, t_control, dds::qos::latched())
-        , w_command(pp, t_command, dds::qos::state_stream())
-        , w_event(pp, t_event, dds::qos::events())
+        , w_command(pp, t_command, dds::qos::state_stream_nonblocking())
+        , w_event(pp, t_event, dds::qos::events_nonblocking())
         , c_state(r_state)
         , c_goal(r_goal)
         , c_control(r_control)
@@ -123,11 +130,20 @@ struct commander_node::impl {
         if (!pol) {
             throw std::invalid_argument("commander_node: no policy");
         }
-        ws.attach(c_state, tok_state);
+        if (opt.listener_dispatch) {
+            // The lockstep hot path on Cyclone's receive thread: no hop to this loop's thread.
+            r_state.on_data_available([this] { on_states_callback(); });
+        } else {
+            ws.attach(c_state, tok_state);
+        }
         ws.attach(c_goal, tok_goal);
         ws.attach(c_control, tok_control);
         ws.attach(guard, tok_guard);
     }
+
+    // Deleting the participant first deletes every reader, and Cyclone waits for a running
+    // data-available callback: none can run while the members below are being destroyed.
+    ~impl() { pp.reset(); }
 
     bool serves(std::string_view id) const { return opt.vessel.empty() || opt.vessel == id; }
 
@@ -144,6 +160,13 @@ struct commander_node::impl {
         return *vessels.back();
     }
 
+    template <class T> void send(const dds::writer<T>& w, const T& sample)
+    {
+        if (!out.write(w, sample)) {
+            guard.trigger(); // the loop thread drains the outbox
+        }
+    }
+
     void publish_command(const harbour_msg_ShipState& s, const dynamics::command& c)
     {
         harbour_msg_ShipCommand m{};
@@ -154,7 +177,7 @@ struct commander_node::impl {
         m.rudder = c.rudder_rad;
         m.rpm = c.rpm;
         m.source = to_wire(opt.source);
-        w_command.write(m);
+        send(w_command, m);
         ++counters.commands_out;
     }
 
@@ -175,7 +198,7 @@ struct commander_node::impl {
         e.r = s.r;
         dds::set_string_truncated(e.origin, opt.name);
         dds::set_string_truncated(e.reason, reason);
-        w_event.write(e);
+        send(w_event, e);
     }
 
     void fault(vessel& v, const harbour_msg_ShipState& s, const std::string& reason)
@@ -314,13 +337,44 @@ struct commander_node::impl {
         }
     }
 
+    // Takes the states that arrived and answers them. Called with `mutex` held.
+    void take_states()
+    {
+        latest.clear();
+        r_state.take_each(
+            [&](const harbour_msg_ShipState& s, const dds_sample_info_t&) { on_state(s); });
+        for (const auto& s : latest) {
+            answer(find_or_add(dds::get_string(s.vessel_id)), s);
+        }
+    }
+
+    void on_states_callback()
+    {
+        std::lock_guard lock(mutex);
+        try {
+            take_states();
+        } catch (const std::exception& e) {
+            if (fatal.empty()) {
+                fatal = e.what();
+            }
+            guard.trigger();
+        }
+    }
+
     void run()
     {
-        spdlog::info("commander '{}' on domain {}, serving {}", opt.name, opt.domain,
-            opt.vessel.empty() ? std::string("every vessel") : "'" + opt.vessel + "'");
+        spdlog::info("commander '{}' on domain {}, serving {}, {} dispatch", opt.name, opt.domain,
+            opt.vessel.empty() ? std::string("every vessel") : "'" + opt.vessel + "'",
+            opt.listener_dispatch ? "listener" : "waitset");
+        std::unique_lock lock(mutex);
         while (!stop_requested.load(std::memory_order_relaxed)
             && !dds::shutdown_signals::requested()) {
+            lock.unlock();
             const auto woke = ws.wait(dds::forever);
+            lock.lock();
+            if (!fatal.empty()) {
+                throw std::runtime_error(fatal);
+            }
             bool state = false, goal = false, control = false, guarded = false;
             for (dds_attach_t t : woke) {
                 state |= t == tok_state;
@@ -344,12 +398,10 @@ struct commander_node::impl {
                 });
             }
             if (state) {
-                latest.clear();
-                r_state.take_each(
-                    [&](const harbour_msg_ShipState& s, const dds_sample_info_t&) { on_state(s); });
-                for (const auto& s : latest) {
-                    answer(find_or_add(dds::get_string(s.vessel_id)), s);
-                }
+                take_states();
+            }
+            if (!out.empty()) {
+                out.drain(lock);
             }
         }
         spdlog::info("{}", summary());
@@ -358,10 +410,11 @@ struct commander_node::impl {
     std::string summary() const
     {
         const auto& c = counters;
-        return fmt::format("{} summary: runs {} (docked {}, fault {}); states in {} (ignored {}, "
-                           "skipped {}, waited for goal {}); commands out {}; goals in {}",
+        return fmt::format(
+            "{} summary: runs {} (docked {}, fault {}); states in {} (ignored {}, "
+            "skipped {}, waited for goal {}); commands out {}; goals in {}; deferred writes {}",
             opt.name, c.runs, c.docked, c.faults, c.states_in, c.states_ignored, c.states_skipped,
-            c.waited_for_goal, c.commands_out, c.goals_in);
+            c.waited_for_goal, c.commands_out, c.goals_in, out.deferred());
     }
 };
 

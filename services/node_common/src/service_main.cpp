@@ -48,6 +48,23 @@ common_flags read_common_flags(const cxxopts::ParseResult& result)
     return f;
 }
 
+void add_dispatch_flag(cxxopts::Options& options)
+{
+    options.add_options()("dispatch",
+        "listener: handle each answer on Cyclone's receive thread (fastest); waitset: on the "
+        "node's own loop thread",
+        cxxopts::value<std::string>()->default_value("listener"));
+}
+
+bool read_dispatch_listener(const cxxopts::ParseResult& result)
+{
+    const auto d = result["dispatch"].as<std::string>();
+    if (d != "listener" && d != "waitset") {
+        throw common::input_error("--dispatch: '" + d + "' is not one of listener, waitset");
+    }
+    return d == "listener";
+}
+
 void setup_logging(const std::string& name, const std::string& level)
 {
     auto logger = spdlog::stderr_color_mt(name);

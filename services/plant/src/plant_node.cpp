@@ -17,8 +17,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -41,6 +43,9 @@ constexpr dds_attach_t tok_wave_status = 8;
 // Longest a lockstep run waits for its commander (and wave provider) to be discovered before
 // ShipState(0): at least this, or the run's step timeout if longer.
 constexpr double min_discovery_timeout_s = 5.0;
+// How long a START that arrives during an active run waits for that run's terminal event
+// before it supersedes the run (ABORTED "superseded by run N").
+constexpr double supersede_grace_s = 0.1;
 // Real time: at most this many overdue steps are integrated in one go before the loop looks at
 // its inputs again (a stalled process catches up in bursts, not in one unbounded loop).
 constexpr int max_catch_up_steps = 50;
@@ -96,6 +101,11 @@ struct vessel {
     double held_rudder_rad = 0;
 
     std::set<std::uint32_t> finished; // run ids that ended (START replays are ignored)
+
+    // A START that arrived while a run was active, held for supersede_grace_s.
+    bool start_pending = false;
+    harbour_msg_RunControl pending_rc{};
+    steady::time_point start_deadline{};
 };
 
 std::string fmt_s(double s)
@@ -123,6 +133,12 @@ struct plant_node::impl {
     dds::guard_condition guard;
     dds::waitset ws;
     std::atomic<bool> stop_requested{false};
+    // Guards everything below: the loop thread and the receive callbacks both use it.
+    std::mutex mutex;
+    std::string fatal; // an exception from a receive callback, rethrown by run()
+    // Every ShipState and RunEvent leaves through it, in order; writes never block (a receive
+    // callback must not) and what could not go at once is sent by the loop thread.
+    dds::outbox out;
     plant_counters counters;
     std::vector<std::unique_ptr<vessel>> vessels;
 
@@ -138,8 +154,8 @@ struct plant_node::impl {
         , r_command(pp, t_command, dds::qos::state_stream())
         , r_wave(pp, t_wave, dds::qos::state_stream())
         , r_event(pp, t_event, dds::qos::events())
-        , w_state(pp, t_state, dds::qos::state_stream())
-        , w_event(pp, t_event, dds::qos::events())
+        , w_state(pp, t_state, dds::qos::state_stream_nonblocking())
+        , w_event(pp, t_event, dds::qos::events_nonblocking())
         , c_control(r_control)
         , c_command(r_command)
         , c_wave(r_wave)
@@ -151,8 +167,14 @@ struct plant_node::impl {
         dynamics::plant_model check(opt.ship);
         (void)check;
         ws.attach(c_control, tok_control);
-        ws.attach(c_command, tok_command);
-        ws.attach(c_wave, tok_wave);
+        if (opt.dispatch == dispatch::listener) {
+            // The lockstep hot path on Cyclone's receive thread: no hop to this loop's thread.
+            r_command.on_data_available([this] { on_answers_callback(true, false); });
+            r_wave.on_data_available([this] { on_answers_callback(false, true); });
+        } else {
+            ws.attach(c_command, tok_command);
+            ws.attach(c_wave, tok_wave);
+        }
         ws.attach(c_event, tok_event);
         ws.attach(guard, tok_guard);
         r_command.set_status_mask(DDS_LIVELINESS_CHANGED_STATUS | DDS_SUBSCRIPTION_MATCHED_STATUS);
@@ -162,6 +184,10 @@ struct plant_node::impl {
         r_wave.set_status_mask(DDS_SUBSCRIPTION_MATCHED_STATUS);
         ws.attach(r_wave, tok_wave_status);
     }
+
+    // Deleting the participant first deletes every reader, and Cyclone waits for a running
+    // data-available callback: none can run while the members below are being destroyed.
+    ~impl() { pp.reset(); }
 
     bool serves(std::string_view id) const { return opt.vessel.empty() || opt.vessel == id; }
 
@@ -188,6 +214,13 @@ struct plant_node::impl {
     }
 
     // --- publishing -------------------------------------------------------------------------
+
+    template <class T> void send(const dds::writer<T>& w, const T& sample)
+    {
+        if (!out.write(w, sample)) {
+            guard.trigger(); // the loop thread drains the outbox
+        }
+    }
 
     // The pose everyone sees: the maneuvering state plus the first-order wave-frequency
     // displacement (body-frame surge/sway rotated to earth by ψ), as a GPS on the boat would.
@@ -217,7 +250,7 @@ struct plant_node::impl {
         m.r = v.s.r;
         m.source = harbour_msg_SOURCE_SIMULATION;
         m.valid = harbour_msg_STATE_VALID_POSE | harbour_msg_STATE_VALID_VELOCITY;
-        w_state.write(m);
+        send(w_state, m);
         ++counters.states_out;
     }
 
@@ -236,7 +269,7 @@ struct plant_node::impl {
         e.r = v.s.r;
         dds::set_string_truncated(e.origin, opt.name);
         dds::set_string_truncated(e.reason, reason);
-        w_event.write(e);
+        send(w_event, e);
         const auto level = kind == harbour_msg_EVENT_STARTED ? spdlog::level::debug
             : kind == harbour_msg_EVENT_ABORTED || kind == harbour_msg_EVENT_FAULT
             ? spdlog::level::warn
@@ -274,6 +307,10 @@ struct plant_node::impl {
         v.finished.insert(v.run_id);
         v.ph = phase::idle;
         v.end_pending = false;
+        if (v.start_pending) {
+            v.start_pending = false;
+            start_run(v, v.pending_rc);
+        }
     }
 
     // --- RunControl ---------------------------------------------------------------------------
@@ -327,8 +364,19 @@ struct plant_node::impl {
                 return;
             }
             if (active) {
-                end_run(v, true, harbour_msg_EVENT_ABORTED,
-                    fmt::format("superseded by run {}", rc.run_id));
+                // The campaign sends the next START as soon as it sees the commander's DOCKED,
+                // which may reach this plant after the START (two writers, no common order).
+                // Hold the START briefly: a terminal event for the old run ends it cleanly and
+                // starts the new one at once; only after the grace is the old run superseded.
+                if (v.start_pending) {
+                    publish_event(v, v.pending_rc.run_id, harbour_msg_EVENT_ABORTED,
+                        fmt::format("superseded by run {} before it started", rc.run_id));
+                }
+                v.start_pending = true;
+                v.pending_rc = rc;
+                v.start_deadline = steady::now()
+                    + std::chrono::duration_cast<steady::duration>(fsec(supersede_grace_s));
+                return;
             }
             start_run(v, rc);
             return;
@@ -661,6 +709,10 @@ struct plant_node::impl {
     {
         for (auto& vp : vessels) {
             vessel& v = *vp;
+            if (v.start_pending && now >= v.start_deadline && v.ph != phase::idle) {
+                end_run(v, true, harbour_msg_EVENT_ABORTED,
+                    fmt::format("superseded by run {}", v.pending_rc.run_id));
+            }
             switch (v.ph) {
             case phase::idle:
                 break;
@@ -715,6 +767,9 @@ struct plant_node::impl {
         steady::time_point next = steady::time_point::max();
         for (const auto& vp : vessels) {
             const vessel& v = *vp;
+            if (v.start_pending) {
+                next = std::min(next, v.start_deadline);
+            }
             switch (v.ph) {
             case phase::idle:
                 break;
@@ -734,13 +789,61 @@ struct plant_node::impl {
             std::chrono::duration_cast<std::chrono::nanoseconds>(next - now));
     }
 
+    // Takes the answers that arrived (commands, wave forces) and advances every vessel whose
+    // step is complete. Called with `mutex` held, from the loop or from a receive callback.
+    void take_answers(bool command, bool wave)
+    {
+        const auto now = steady::now();
+        if (wave) {
+            r_wave.take_each(
+                [&](const harbour_msg_WaveForce& w, const dds_sample_info_t&) { on_wave(w); });
+        }
+        if (command) {
+            r_command.take_each_with_invalid(
+                [&](const harbour_msg_ShipCommand& c, const dds_sample_info_t& info) {
+                    if (info.valid_data) {
+                        on_command(c, now);
+                    }
+                    if (info.instance_state != DDS_IST_ALIVE) {
+                        on_command_writer_gone(dds::get_string(c.vessel_id));
+                    }
+                });
+        }
+        for (auto& v : vessels) {
+            try_advance(*v, now);
+        }
+    }
+
+    // Receive-thread path (dispatch::listener): the same work as the loop, under the mutex; a
+    // failure stops the loop, which rethrows it.
+    void on_answers_callback(bool command, bool wave)
+    {
+        std::lock_guard lock(mutex);
+        try {
+            take_answers(command, wave);
+        } catch (const std::exception& e) {
+            if (fatal.empty()) {
+                fatal = e.what();
+            }
+            guard.trigger();
+        }
+    }
+
     void run()
     {
-        spdlog::info("plant '{}' on domain {}, serving {}", opt.name, opt.domain,
-            opt.vessel.empty() ? std::string("every vessel") : "'" + opt.vessel + "'");
+        spdlog::info("plant '{}' on domain {}, serving {}, {} dispatch", opt.name, opt.domain,
+            opt.vessel.empty() ? std::string("every vessel") : "'" + opt.vessel + "'",
+            opt.dispatch == dispatch::listener ? "listener" : "waitset");
+        std::unique_lock lock(mutex);
         while (!stop_requested.load(std::memory_order_relaxed)
             && !dds::shutdown_signals::requested()) {
-            const auto woke = ws.wait(next_timeout(steady::now()));
+            const auto timeout = next_timeout(steady::now());
+            lock.unlock();
+            const auto woke = ws.wait(timeout);
+            lock.lock();
+            if (!fatal.empty()) {
+                throw std::runtime_error(fatal);
+            }
             bool control = false, command = false, wave = false, event = false, matched = false,
                  guarded = false;
             for (dds_attach_t t : woke) {
@@ -770,31 +873,15 @@ struct plant_node::impl {
             if (guarded && guard.take() && (stop_requested || dds::shutdown_signals::requested())) {
                 break;
             }
-            // Fixed order, so a START and the answers that follow it in one wake-up are handled
-            // as they were sent: controls, then the ends of runs, then the answers.
-            if (control) {
-                r_control.take_each([&](const harbour_msg_RunControl& rc,
-                                        const dds_sample_info_t&) { on_control(rc); });
-            }
+            // Fixed order: the ends of runs first (a commander's DOCKED and the next START often
+            // arrive together), then controls, then the answers.
             if (event) {
                 r_event.take_each(
                     [&](const harbour_msg_RunEvent& e, const dds_sample_info_t&) { on_event(e); });
             }
-            const auto now = steady::now();
-            if (wave) {
-                r_wave.take_each(
-                    [&](const harbour_msg_WaveForce& w, const dds_sample_info_t&) { on_wave(w); });
-            }
-            if (command) {
-                r_command.take_each_with_invalid(
-                    [&](const harbour_msg_ShipCommand& c, const dds_sample_info_t& info) {
-                        if (info.valid_data) {
-                            on_command(c, now);
-                        }
-                        if (info.instance_state != DDS_IST_ALIVE) {
-                            on_command_writer_gone(dds::get_string(c.vessel_id));
-                        }
-                    });
+            if (control) {
+                r_control.take_each([&](const harbour_msg_RunControl& rc,
+                                        const dds_sample_info_t&) { on_control(rc); });
             }
             if (matched) {
                 for (auto& v : vessels) {
@@ -804,11 +891,12 @@ struct plant_node::impl {
                 }
             }
             if (command || wave) {
-                for (auto& v : vessels) {
-                    try_advance(*v, now);
-                }
+                take_answers(command, wave);
             }
             on_timers(steady::now());
+            if (!out.empty()) {
+                out.drain(lock);
+            }
         }
         spdlog::info("{}", summary());
     }
@@ -820,12 +908,13 @@ struct plant_node::impl {
             "plant summary: runs {} started ({} ended by commander, {} timeout, {} aborted, {} "
             "fault, {} stopped, {} invalid); steps {}; states out {}; commands in {} (ignored {}, "
             "non-finite {}); waves in {} (ignored {}, non-finite {}); clamped rudder {} rpm {}; "
-            "stale steps {}; liveliness lost {}; lockstep wait {:.3f} s total, {:.4f} s max",
+            "stale steps {}; liveliness lost {}; lockstep wait {:.3f} s total, {:.4f} s max; "
+            "deferred writes {}",
             c.runs_started, c.runs_ended_by_commander, c.runs_timeout, c.runs_aborted, c.runs_fault,
             c.runs_stopped, c.controls_rejected, c.steps, c.states_out, c.commands_in,
             c.commands_ignored, c.commands_nonfinite, c.waves_in, c.waves_ignored,
             c.waves_nonfinite, c.rudder_clamped, c.rpm_clamped, c.stale_commands, c.liveliness_lost,
-            c.wait_s, c.max_wait_s);
+            c.wait_s, c.max_wait_s, out.deferred());
     }
 };
 

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -264,4 +265,59 @@ TEST(dds_layer, take_each_reads_unbounded_strings)
     }
     EXPECT_EQ(got, json);
     EXPECT_EQ(version, 4u);
+}
+
+TEST(dds_layer, data_available_callback_takes_on_the_receive_path)
+{
+    dds::participant pp(18);
+    dds::topic<harbour_msg_ShipCommand> topic(pp);
+    dds::writer<harbour_msg_ShipCommand> wr(pp, topic, dds::qos::state_stream());
+    dds::reader<harbour_msg_ShipCommand> rd(pp, topic, dds::qos::state_stream());
+    dds::guard_condition done(pp);
+    dds::waitset ws(pp);
+    ws.attach(done, 1);
+    std::mutex m;
+    std::vector<long long> steps;
+    rd.on_data_available([&] {
+        std::lock_guard lock(m);
+        rd.take_each([&](const harbour_msg_ShipCommand& c, const dds_sample_info_t&) {
+            steps.push_back(c.step);
+            if (c.step == 99) {
+                done.trigger();
+            }
+            if (c.step == 100) {
+                throw std::runtime_error("bad sample in callback");
+            }
+        });
+    });
+    ASSERT_TRUE(wr.wait_for_readers(1, 5s));
+    harbour_msg_ShipCommand c{};
+    dds::set_string(c.vessel_id, "boat1");
+    for (long long k = 0; k < 100; ++k) {
+        c.step = k;
+        wr.write(c);
+    }
+    ASSERT_EQ(ws.wait(5s).size(), 1u);
+    {
+        std::lock_guard lock(m);
+        ASSERT_EQ(steps.size(), 100u);
+        for (long long k = 0; k < 100; ++k) {
+            EXPECT_EQ(steps[static_cast<std::size_t>(k)], k);
+        }
+    }
+    EXPECT_NO_THROW(rd.rethrow_callback_error());
+    // An exception in the callback does not unwind through Cyclone; it is kept for the owner.
+    c.step = 100;
+    wr.write(c);
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    bool thrown = false;
+    while (!thrown && std::chrono::steady_clock::now() < deadline) {
+        try {
+            rd.rethrow_callback_error();
+            std::this_thread::sleep_for(5ms);
+        } catch (const std::runtime_error& e) {
+            thrown = std::string(e.what()) == "bad sample in callback";
+        }
+    }
+    EXPECT_TRUE(thrown);
 }

@@ -56,10 +56,18 @@ inline constexpr std::int32_t event_history_depth = 1000;
 // ShipState, ShipCommand, WaveForce: RELIABLE, KEEP_ALL (the logger sees every sample),
 // VOLATILE, automatic liveliness with liveliness_lease.
 qos_profile state_stream();
+// The same profile for a writer used on Cyclone's receive thread (a data-available callback):
+// a write never blocks there — blocking would stall the very thread that processes the
+// acknowledgements it waits for. When the history holds too much unacknowledged data the write
+// fails with DDS_RETCODE_TIMEOUT instead (writer::try_write, dds::outbox). Matches exactly like
+// state_stream() (max_blocking_time is not a requested/offered policy).
+qos_profile state_stream_nonblocking();
 // RunControl, DockingGoal, ModelUpdate: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance.
 qos_profile latched();
 // RunEvent: RELIABLE, KEEP_ALL, TRANSIENT_LOCAL with event_history_depth per vessel.
 qos_profile events();
+// events() for a writer used on the receive thread (see state_stream_nonblocking()).
+qos_profile events_nonblocking();
 
 } // namespace qos
 

@@ -13,6 +13,10 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace harbour::dds {
@@ -28,6 +32,22 @@ bool wait_for_match(
     dds_entity_t ent, bool is_writer, std::uint32_t n, std::chrono::nanoseconds timeout);
 // Participant GUIDs of the matched remote (or local) endpoints, one per endpoint.
 std::vector<dds_guid_t> matched_participants(dds_entity_t ent, bool is_writer);
+
+// A data-available callback owned by a reader; Cyclone's listener argument points at it.
+struct callback_slot {
+    std::function<void()> fn;
+    std::mutex mutex;
+    std::exception_ptr error;
+    void rethrow()
+    {
+        std::lock_guard lock(mutex);
+        if (error) {
+            std::rethrow_exception(error);
+        }
+    }
+};
+// Installs a listener calling slot->fn on DATA_AVAILABLE (exceptions caught into slot->error).
+void set_data_available(dds_entity_t reader, callback_slot* slot);
 } // namespace detail
 
 // Whether two GUIDs are the same.
@@ -61,6 +81,18 @@ public:
 
     // Throws dds::error (e.g. DDS_RETCODE_TIMEOUT when a reliable history stayed full).
     void write(const T& sample) const { check(dds_write(handle(), &sample), "dds_write"); }
+    // Writes unless the writer's history is too full of unacknowledged data and its QoS does
+    // not allow blocking long enough (state_stream_nonblocking): then returns false and nothing
+    // was written. Throws dds::error on any other failure.
+    bool try_write(const T& sample) const
+    {
+        const dds_return_t rc = dds_write(handle(), &sample);
+        if (rc == DDS_RETCODE_TIMEOUT) {
+            return false;
+        }
+        check(rc, "dds_write");
+        return true;
+    }
     // Marks the instance (key fields of `key`) disposed for every reader.
     void dispose(const T& key) const { check(dds_dispose(handle(), &key), "dds_dispose"); }
 
@@ -97,6 +129,31 @@ public:
     reader(const participant& pp, const topic<T>& t, const qos_profile& q)
         : entity(dds_create_reader(pp.handle(), t.handle(), q.get(), nullptr), "dds_create_reader")
     {
+    }
+    reader(reader&&) noexcept = default;
+    reader& operator=(reader&&) noexcept = default;
+    // Deletes the reader first: Cyclone waits for a running data-available callback, so the
+    // callback is never destroyed under its feet.
+    ~reader() { reset(); }
+
+    // Calls fn on Cyclone's receive thread whenever data arrives: the low-latency path (no
+    // thread hop to a waitset's thread, as ddsperf's default listener mode). fn should take()
+    // what arrived, may write to writers, and must lock whatever it shares with other threads.
+    // An exception escaping fn is caught (never thrown through Cyclone's C code) and kept for
+    // rethrow_callback_error(). Replaces an earlier callback. Throws dds::error.
+    void on_data_available(std::function<void()> fn)
+    {
+        auto slot = std::make_unique<detail::callback_slot>();
+        slot->fn = std::move(fn);
+        detail::set_data_available(handle(), slot.get());
+        callback_ = std::move(slot);
+    }
+    // Rethrows the first exception a data-available callback let escape, if any.
+    void rethrow_callback_error() const
+    {
+        if (callback_) {
+            callback_->rethrow();
+        }
     }
 
     // Takes everything available and calls fn(const T&, const dds_sample_info_t&) for each sample
@@ -193,6 +250,7 @@ public:
     }
 
 private:
+    std::unique_ptr<detail::callback_slot> callback_;
     struct loan_guard {
         dds_entity_t rd;
         void** buf;

@@ -19,7 +19,9 @@
 
 namespace harbour::commander {
 
-// State → command. Called on the node's loop thread only.
+// State → command. Called under the node's mutex, on Cyclone's receive thread (listener
+// dispatch) or the loop thread (waitset dispatch); never concurrently with itself or with the
+// callbacks given to commander_node::attach.
 class policy {
 public:
     virtual ~policy() = default;
@@ -47,6 +49,10 @@ struct commander_options {
     std::string name = "pilot"; // origin of its RunEvents; runs whose RunControl names another
                                 // commander are left alone
     command_source source = command_source::pilot;
+    // true: states are answered on Cyclone's receive thread as they arrive (fastest); false: on
+    // the loop thread after a waitset wake. Either way the policy and the attach() callbacks run
+    // one at a time, under the node's mutex, never concurrently.
+    bool listener_dispatch = true;
 };
 
 struct commander_counters {
@@ -71,8 +77,9 @@ public:
 
     // The participant, for extra readers a commander needs (e.g. ModelUpdate).
     const dds::participant& participant() const;
-    // Calls on_trigger on the loop thread whenever `condition` (a read condition of such a
-    // reader, say) triggers; on_trigger must take what made it trigger. Before run() only.
+    // Calls on_trigger on the loop thread, under the node's mutex, whenever `condition` (a read
+    // condition of such a reader, say) triggers; on_trigger must take what made it trigger.
+    // Before run() only.
     void attach(const dds::entity& condition, std::function<void()> on_trigger);
 
     // Answers states until stop() or a triggered wake_guard (shutdown signal).

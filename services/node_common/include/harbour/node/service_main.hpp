@@ -27,6 +27,12 @@ void add_common_flags(cxxopts::Options& options);
 // Reads them back, checked. Throws common::input_error naming the flag.
 common_flags read_common_flags(const cxxopts::ParseResult& result);
 
+// Adds --dispatch listener|waitset (where a node handles its hot-path samples: on Cyclone's
+// receive thread, or on its own loop thread after a waitset wake).
+void add_dispatch_flag(cxxopts::Options& options);
+// True for "listener" (the default). Throws common::input_error for anything else.
+bool read_dispatch_listener(const cxxopts::ParseResult& result);
+
 // The process's default spdlog logger: stderr, "[time] [name] [level] message", `level`.
 // Warnings and errors are flushed at once (a killed process still shows them).
 void setup_logging(const std::string& name, const std::string& level);

@@ -12,6 +12,11 @@
 
 namespace harbour::plant {
 
+// Where the answers (ShipCommand, WaveForce) are taken and the next step integrated:
+// listener — on Cyclone's receive thread, as soon as the answer arrives (the fast path, as
+//            ddsperf's default mode); waitset — on the node's loop thread after a waitset wake.
+enum class dispatch { listener, waitset };
+
 struct plant_options {
     dds_domainid_t domain = 0;
     std::string vessel; // serve only this vessel id; empty: every vessel
@@ -21,6 +26,7 @@ struct plant_options {
     // (and one process has both a ShipState reader and a ShipCommand writer): 2 when a logger
     // must see step 0 as well.
     std::uint32_t min_state_readers = 1;
+    plant::dispatch dispatch = plant::dispatch::listener;
 };
 
 // What a user of the plant cares about; summary() prints them on one line.
