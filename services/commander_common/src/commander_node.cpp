@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -61,8 +62,10 @@ struct vessel {
     std::uint32_t current_run = 0;
     bool have_pending = false; // a state to answer once its goal is known
     harbour_msg_ShipState pending{};
+    dds_time_t pending_written = 0; // its source timestamp
     std::set<std::uint32_t> done; // runs this commander ended (DOCKED/FAULT)
     std::set<std::uint32_t> others; // runs whose RunControl names another commander
+    std::set<std::uint32_t> realtime; // runs whose RunControl asked for MODE_REALTIME
 };
 
 bool finite_state(const harbour_msg_ShipState& s)
@@ -105,7 +108,11 @@ struct commander_node::impl {
     dds::outbox out;
     commander_counters counters;
     std::vector<std::unique_ptr<vessel>> vessels;
-    std::vector<harbour_msg_ShipState> latest; // per wake: newest state per vessel to answer
+    struct arrived {
+        harbour_msg_ShipState s;
+        dds_time_t written; // source timestamp
+    };
+    std::vector<arrived> latest; // per wake: newest state per vessel to answer
 
     impl(commander_options o, std::unique_ptr<policy> p)
         : opt(std::move(o))
@@ -246,18 +253,29 @@ struct commander_node::impl {
         return true;
     }
 
-    void answer(vessel& v, const harbour_msg_ShipState& s)
+    void answer(vessel& v, const harbour_msg_ShipState& s, dds_time_t written)
     {
         const guidance::docking_goal goal{v.goal.x, v.goal.y, v.goal.psi, v.goal.tolerance};
         const dynamics::state st{s.x, s.y, s.psi, s.u, s.v, s.r};
+        step_info info;
+        info.vessel = v.id;
+        info.run_id = s.run_id;
+        info.step = s.step;
+        info.t_s = s.t;
+        info.realtime = v.realtime.count(s.run_id) != 0;
+        if (written > 0) {
+            info.age_s = std::max(0.0, static_cast<double>(dds_time() - written) * 1e-9);
+        }
         dynamics::command c;
         try {
-            c = pol->command(st, goal);
+            c = pol->command_at(info, st, goal);
         } catch (const common::domain_error& e) {
+            publish_command(s, dynamics::command{0.0, 0.0});
             fault(v, s, e.what());
             return;
         }
         if (!(std::isfinite(c.rudder_rad) && std::isfinite(c.rpm))) {
+            publish_command(s, dynamics::command{0.0, 0.0});
             fault(v, s,
                 fmt::format("policy gave a non-finite command (rudder {} rad, rpm {})",
                     c.rudder_rad, c.rpm));
@@ -267,7 +285,7 @@ struct commander_node::impl {
     }
 
     // Returns the state if it should be answered, after the docking check.
-    void on_state(const harbour_msg_ShipState& s)
+    void on_state(const harbour_msg_ShipState& s, dds_time_t written)
     {
         ++counters.states_in;
         const std::string_view id = dds::get_string(s.vessel_id);
@@ -290,6 +308,7 @@ struct commander_node::impl {
             // and answer it when the goal arrives.
             ++counters.waited_for_goal;
             v.pending = s;
+            v.pending_written = written;
             v.have_pending = true;
             return;
         }
@@ -297,13 +316,13 @@ struct commander_node::impl {
             return;
         }
         for (auto& l : latest) {
-            if (dds::get_string(l.vessel_id) == id) {
+            if (dds::get_string(l.s.vessel_id) == id) {
                 ++counters.states_skipped;
-                l = s;
+                l = arrived{s, written};
                 return;
             }
         }
-        latest.push_back(s);
+        latest.push_back(arrived{s, written});
     }
 
     void on_goal(const harbour_msg_DockingGoal& g)
@@ -320,7 +339,7 @@ struct commander_node::impl {
             && v.done.count(v.pending.run_id) == 0) {
             v.have_pending = false;
             if (check(v, v.pending)) {
-                answer(v, v.pending);
+                answer(v, v.pending, v.pending_written);
             }
         }
     }
@@ -335,16 +354,20 @@ struct commander_node::impl {
         if (!who.empty() && who != opt.name) {
             find_or_add(id).others.insert(rc.run_id);
         }
+        if (rc.mode == harbour_msg_MODE_REALTIME) {
+            find_or_add(id).realtime.insert(rc.run_id);
+        }
     }
 
     // Takes the states that arrived and answers them. Called with `mutex` held.
     void take_states()
     {
         latest.clear();
-        r_state.take_each(
-            [&](const harbour_msg_ShipState& s, const dds_sample_info_t&) { on_state(s); });
-        for (const auto& s : latest) {
-            answer(find_or_add(dds::get_string(s.vessel_id)), s);
+        r_state.take_each([&](const harbour_msg_ShipState& s, const dds_sample_info_t& info) {
+            on_state(s, info.source_timestamp);
+        });
+        for (const auto& a : latest) {
+            answer(find_or_add(dds::get_string(a.s.vessel_id)), a.s, a.written);
         }
     }
 

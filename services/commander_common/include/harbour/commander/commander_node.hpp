@@ -3,7 +3,9 @@
 // that step, computed by a policy; at the first state that passes the shared docking check
 // (guidance::is_docked against the run's DockingGoal) it answers rpm 0, rudder 0, publishes
 // RunEvent DOCKED with that state, and answers no later state of the run. A non-finite state, an
-// invalid goal, or a policy that throws common::domain_error ends the run with RunEvent FAULT.
+// invalid goal, or a policy that throws common::domain_error ends the run with RunEvent FAULT
+// (after a policy failure the state is first answered with rpm 0, rudder 0, so a boat that
+// still listens stops driving).
 //
 // The pilot and the ANN controller are this node with different policies.
 
@@ -19,6 +21,18 @@
 
 namespace harbour::commander {
 
+// What the node knows about the state a policy answers, beyond the state's values.
+struct step_info {
+    std::string_view vessel;
+    std::uint32_t run_id = 0;
+    std::int64_t step = 0;
+    double t_s = 0.0; // sim time of the state (s)
+    bool realtime = false; // the run's RunControl asked for MODE_REALTIME (false if not seen)
+    // Wall time from the writer's source timestamp to now (s, ≥ 0): how old the state is when
+    // answered. Meaningful on one host or with synchronised clocks; 0 when unknown.
+    double age_s = 0.0;
+};
+
 // State → command. Called under the node's mutex, on Cyclone's receive thread (listener
 // dispatch) or the loop thread (waitset dispatch); never concurrently with itself or with the
 // callbacks given to commander_node::attach.
@@ -29,6 +43,14 @@ public:
     // (the run then ends FAULT with its message).
     virtual dynamics::command command(const dynamics::state& s, const guidance::docking_goal& goal)
         = 0;
+    // The same with what the node knows about the step; the node calls this one. The default
+    // ignores `info` and calls command().
+    virtual dynamics::command command_at(
+        const step_info& info, const dynamics::state& s, const guidance::docking_goal& goal)
+    {
+        (void)info;
+        return command(s, goal);
+    }
     // A new run begins for `vessel` (its first state arrived).
     virtual void on_run_start(std::string_view vessel, std::uint32_t run_id)
     {

@@ -1,0 +1,129 @@
+#include "harbour/controller/model_updates.hpp"
+
+#include "harbour/common/error.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace harbour::controller {
+
+model_loader::model_loader(ann_policy& policy)
+    : policy_(policy)
+    , worker_([this] { work(); })
+{
+}
+
+model_loader::~model_loader()
+{
+    {
+        std::lock_guard lock(mutex_);
+        stop_ = true;
+        jobs_.clear();
+    }
+    cv_.notify_all();
+    worker_.join();
+}
+
+void model_loader::submit(std::string json_text, std::string model_id, std::uint32_t version)
+{
+    {
+        std::lock_guard lock(mutex_);
+        jobs_.push_back(job{std::move(json_text), std::move(model_id), version});
+    }
+    cv_.notify_all();
+}
+
+bool model_loader::wait_idle(std::chrono::milliseconds timeout)
+{
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [this] { return jobs_.empty() && !busy_; });
+}
+
+void model_loader::work()
+{
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        cv_.wait(lock, [this] { return stop_ || !jobs_.empty(); });
+        if (stop_) {
+            return;
+        }
+        job j = std::move(jobs_.front());
+        jobs_.pop_front();
+        busy_ = true;
+        lock.unlock();
+        // Parsing and validation take milliseconds for the paper's network and longer for big
+        // ones: here, never on the thread that answers ShipStates.
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+            auto m = parse_update(j.text, j.id, j.version);
+            const double ms
+                = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                      .count();
+            spdlog::info(
+                "ModelUpdate '{}' v{} accepted ({} bytes parsed and checked in {:.1f} ms): "
+                "{}; in force from the next step",
+                j.id, j.version, j.text.size(), ms, m->describe());
+            policy_.offer(std::move(m));
+            ++counters_.accepted;
+        } catch (const std::exception& e) {
+            ++counters_.rejected;
+            const auto keep = policy_.newest();
+            spdlog::error("ModelUpdate '{}' v{} rejected, keeping {}: {}", j.id, j.version,
+                keep ? keep->describe() : std::string("no model"), e.what());
+        }
+        lock.lock();
+        busy_ = false;
+        cv_.notify_all();
+    }
+}
+
+model_updates::model_updates(const dds::participant& pp, std::string vessel, ann_policy& policy)
+    : vessel_(std::move(vessel))
+    , policy_(policy)
+    , topic_(pp)
+    , reader_(pp, topic_, dds::qos::latched())
+    , condition_(reader_)
+    , loader_(policy)
+{
+    if (const auto m = policy_.newest()) {
+        have_known_ = true;
+        known_id_ = m->id;
+        known_version_ = m->version;
+    }
+}
+
+void model_updates::on_trigger()
+{
+    reader_.take_each([&](const harbour_msg_ModelUpdate& u, const dds_sample_info_t&) {
+        ++counters_.received;
+        const std::string_view vessel = dds::get_string(u.vessel_id);
+        const std::string id(dds::get_string(u.model_id));
+        if (!vessel_.empty() && vessel != vessel_) {
+            ++counters_.other_vessel;
+            return;
+        }
+        if (have_known_ && id == known_id_ && u.version <= known_version_) {
+            ++counters_.not_newer;
+            spdlog::info("ModelUpdate '{}' v{} ignored: v{} is already known", id, u.version,
+                known_version_);
+            return;
+        }
+        have_known_ = true;
+        known_id_ = id;
+        known_version_ = u.version;
+        spdlog::info("ModelUpdate '{}' v{} for '{}' received (train mse {:.4g}, test mse {:.4g}); "
+                     "checking it",
+            id, u.version, vessel, u.train_mse, u.test_mse);
+        loader_.submit(
+            u.model_json != nullptr ? std::string(u.model_json) : std::string(), id, u.version);
+    });
+}
+
+std::string model_updates::summary() const
+{
+    return fmt::format("model updates received {} (other vessel {}, not newer {}, accepted {}, "
+                       "rejected {})",
+        counters_.received.load(), counters_.other_vessel.load(), counters_.not_newer.load(),
+        loader_.counters().accepted.load(), loader_.counters().rejected.load());
+}
+
+} // namespace harbour::controller
