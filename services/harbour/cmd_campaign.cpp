@@ -15,9 +15,12 @@
 #include "harbour/guidance/docking.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
+#include "harbour/scenario/scenario.hpp"
+#include "harbour/wave_node/wave_message.hpp"
 
 #include <cxxopts.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -41,7 +44,12 @@ using namespace std::chrono_literals;
 constexpr double deg = std::numbers::pi / 180.0;
 
 struct campaign_options {
-    std::vector<double> headings_deg;
+    std::vector<double> headings_deg; // --headings; empty: the scenario's (per condition)
+    // The scenario (--scenario, default the paper's Table 3): conditions, berth, tolerances,
+    // start, waves. --conditions and --headings override its lists.
+    harbour::scenario::scenario sc;
+    std::vector<harbour::scenario::condition> conditions;
+    harbour::waves::hull_box hull; // the ship file's box, for the wave parameters in RunControl
     std::string db;
     bool realtime = false;
     double warp = 1.0;
@@ -146,15 +154,17 @@ public:
 
     // Every endpoint the campaign talks to is matched: plant and logger read RunControl, pilot
     // and logger read DockingGoal, plant and pilot write RunEvents.
-    bool discovered() const
+    // In waves the wave provider reads RunControl and writes RunEvents as well.
+    bool discovered(bool with_waves) const
     {
-        return w_control_.publication_matched().current_count >= 2
+        const std::uint32_t n = with_waves ? 3 : 2;
+        return w_control_.publication_matched().current_count >= n
             && w_goal_.publication_matched().current_count >= 2
-            && r_event_.subscription_matched().current_count >= 2;
+            && r_event_.subscription_matched().current_count >= n;
     }
 
     void start(std::uint32_t run_id, const campaign_options& o, double heading_deg,
-        const harbour::guidance::docking_goal& goal)
+        const harbour::guidance::docking_goal& goal, harbour::scenario::condition cond)
     {
         harbour_msg_DockingGoal g{};
         harbour::dds::set_string(g.vessel_id, o.vessel);
@@ -169,12 +179,20 @@ public:
         harbour::dds::set_string(c.vessel_id, o.vessel);
         c.run_id = run_id;
         c.action = harbour_msg_ACTION_START;
+        c.x0 = o.sc.x0_m;
+        c.y0 = o.sc.y0_m;
+        c.u0 = o.sc.u0_mps;
         c.psi0 = heading_deg * deg;
-        c.condition = harbour_msg_CONDITION_CALM;
-        harbour::dds::set_string(c.waves.model, "calm");
+        if (cond == harbour::scenario::condition::waves) {
+            c.condition = harbour_msg_CONDITION_WAVES;
+            harbour::wave_node::to_message(o.sc.waves, o.hull, c.waves);
+        } else {
+            c.condition = harbour_msg_CONDITION_CALM;
+            harbour::dds::set_string(c.waves.model, "calm");
+        }
         c.seed = o.seed;
-        c.dt = 0.1;
-        c.substeps = 10;
+        c.dt = o.sc.dt_s;
+        c.substeps = static_cast<std::uint32_t>(o.sc.substeps);
         c.mode = o.realtime ? harbour_msg_MODE_REALTIME : harbour_msg_MODE_LOCKSTEP;
         c.warp = o.warp;
         c.time_limit_s = o.time_limit_s;
@@ -224,6 +242,7 @@ private:
 
 struct run_result {
     std::uint32_t run_id = 0;
+    harbour::scenario::condition condition = harbour::scenario::condition::calm;
     double heading_deg = 0;
     std::string outcome = "-"; // DOCKED, TIMEOUT, ABORTED, FAULT, STOPPED; "-" never ran
     std::string reason;
@@ -276,10 +295,14 @@ campaign_options parse_options(int argc, char** argv)
     cxxopts::Options opts(argv[0],
         "Run a docking campaign through separate plant, pilot and "
         "logger processes (lockstep by default).");
-    opts.add_options()("conditions", "sea conditions: calm",
-        cxxopts::value<std::string>()->default_value("calm"))("headings",
-        "initial headings (deg): FIRST:LAST:STEP or a comma list",
-        cxxopts::value<std::string>()->default_value("-90:90:15"))("db",
+    opts.add_options()("conditions",
+        "sea conditions in run order: calm, waves or calm,waves (default: the scenario's)",
+        cxxopts::value<std::string>())("scenario",
+        "scenario file (TOML): conditions, start, headings, berth, tolerances, waves "
+        "(default: scenarios/paper-table3.toml, the paper's Table 3)",
+        cxxopts::value<std::string>())("headings",
+        "initial headings (deg): FIRST:LAST:STEP or a comma list (default: the scenario's)",
+        cxxopts::value<std::string>())("db",
         "log database (SQLite); runs are appended after its largest run_id",
         cxxopts::value<std::string>())("mode", "lockstep or realtime",
         cxxopts::value<std::string>()->default_value("lockstep"))("warp",
@@ -287,15 +310,16 @@ campaign_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>()->default_value("1"))(
         "domain", "DDS domain id 0..232 (default: 110 + pid % 100)", cxxopts::value<std::string>())(
         "vessel", "vessel id", cxxopts::value<std::string>()->default_value("boat1"))("time-limit",
-        "sim time after which a run ends TIMEOUT (s)",
-        cxxopts::value<std::string>()->default_value("400"))("step-timeout",
-        "lockstep: wall time the plant waits for an answer (s)",
-        cxxopts::value<std::string>()->default_value("2"))("run-timeout",
+        "sim time after which a run ends TIMEOUT (s; default: the scenario's)",
+        cxxopts::value<std::string>())("step-timeout",
+        "lockstep: wall time the plant waits for an answer (s; default: the scenario's)",
+        cxxopts::value<std::string>())("run-timeout",
         "wall time allowed per run before the campaign gives up (s; default: "
         "120 lockstep, time-limit/warp + 10 realtime)",
         cxxopts::value<std::string>())("config", "ship file (TOML) for plant and pilot",
-        cxxopts::value<std::string>()->default_value(""))("seed", "seed of the runs (-)",
-        cxxopts::value<std::string>()->default_value("1"))("log-level",
+        cxxopts::value<std::string>()->default_value(""))("seed",
+        "seed of the runs (-; default: the scenario's)", cxxopts::value<std::string>())(
+        "log-level",
         "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
         "quiet", "do not re-print the children's output")("h,help", "this help");
@@ -307,9 +331,11 @@ campaign_options parse_options(int argc, char** argv)
     }
     if (args.count("help")) {
         std::cout << opts.help()
-                  << "Starts harbour-logger, harbour-plant, harbour-pilot (siblings of this "
-                     "harbour) on deploy/dds/cyclonedds-loopback.xml ($HARBOUR_SHARE_DIR "
-                     "overrides). Exit 0 only if every run docked and its log is complete.\n";
+                  << "Starts harbour-logger, harbour-plant, harbour-pilot (and harbour-wave for "
+                     "waves; siblings of this harbour) on deploy/dds/cyclonedds-loopback.xml "
+                     "($HARBOUR_SHARE_DIR overrides). Tolerances per condition come from the "
+                     "scenario (paper: 5 % calm, 10 % waves). Exit 0 only if every run docked and "
+                     "its log is complete.\n";
         std::exit(harbour::common::exit_ok);
     }
     if (!args.unmatched().empty()) {
@@ -317,12 +343,40 @@ campaign_options parse_options(int argc, char** argv)
             "unexpected argument '" + args.unmatched().front() + "'");
     }
     campaign_options o;
-    const auto conditions = args["conditions"].as<std::string>();
-    if (conditions != "calm") {
-        throw harbour::common::input_error(
-            "--conditions: '" + conditions + "' is not supported yet (only calm)");
+    const std::string scenario_path = args.count("scenario")
+        ? args["scenario"].as<std::string>()
+        : harbour::config::find_share_file(
+            harbour::scenario::default_scenario_relative, harbour::cli::executable_dir());
+    o.sc = harbour::scenario::load_scenario(scenario_path);
+    o.conditions = o.sc.conditions;
+    if (args.count("conditions")) {
+        const auto text = args["conditions"].as<std::string>();
+        o.conditions.clear();
+        for (const auto part : harbour::common::split(text, ',')) {
+            const auto name = harbour::common::trim(part);
+            if (name != "calm" && name != "waves") {
+                throw harbour::common::input_error("--conditions: '" + std::string(name)
+                    + "' is not one of calm, waves (e.g. calm,waves)");
+            }
+            const auto c = name == "calm" ? harbour::scenario::condition::calm
+                                          : harbour::scenario::condition::waves;
+            if (std::find(o.conditions.begin(), o.conditions.end(), c) != o.conditions.end()) {
+                throw harbour::common::input_error(
+                    "--conditions: '" + std::string(name) + "' given twice");
+            }
+            o.conditions.push_back(c);
+        }
     }
-    o.headings_deg = parse_headings(args["headings"].as<std::string>());
+    if (args.count("headings")) {
+        o.headings_deg = parse_headings(args["headings"].as<std::string>());
+    } else {
+        for (const auto c : o.conditions) {
+            if (o.sc.headings(c).empty()) {
+                throw harbour::common::input_error(scenario_path + ": no start headings for "
+                    + std::string(harbour::scenario::name_of(c)) + " runs (or give --headings)");
+            }
+        }
+    }
     if (!args.count("db") || args["db"].as<std::string>().empty()) {
         throw harbour::common::input_error("--db FILE is required");
     }
@@ -347,13 +401,15 @@ campaign_options parse_options(int argc, char** argv)
     if (o.vessel.empty() || o.vessel.size() > 31) {
         throw harbour::common::input_error("--vessel: must be 1..31 characters");
     }
-    o.time_limit_s
-        = harbour::common::parse_number(args["time-limit"].as<std::string>(), "--time-limit");
+    o.time_limit_s = args.count("time-limit")
+        ? harbour::common::parse_number(args["time-limit"].as<std::string>(), "--time-limit")
+        : o.sc.time_limit_s;
     if (!(o.time_limit_s > 0.0 && o.time_limit_s <= 1e6)) {
         throw harbour::common::input_error("--time-limit: must be in (0, 1e6] s");
     }
-    o.step_timeout_s
-        = harbour::common::parse_number(args["step-timeout"].as<std::string>(), "--step-timeout");
+    o.step_timeout_s = args.count("step-timeout")
+        ? harbour::common::parse_number(args["step-timeout"].as<std::string>(), "--step-timeout")
+        : o.sc.step_timeout_s;
     if (!(o.step_timeout_s > 0.0 && o.step_timeout_s <= 3600.0)) {
         throw harbour::common::input_error("--step-timeout: must be in (0, 3600] s");
     }
@@ -370,8 +426,18 @@ campaign_options parse_options(int argc, char** argv)
     if (!o.config.empty()) {
         o.config = fs::absolute(o.config).string();
     }
-    o.seed = static_cast<std::uint64_t>(harbour::common::parse_integer(
-        args["seed"].as<std::string>(), "--seed", 0, std::numeric_limits<long long>::max()));
+    o.seed = args.count("seed") ? static_cast<std::uint64_t>(harbour::common::parse_integer(
+                 args["seed"].as<std::string>(), "--seed", 0,
+                 std::numeric_limits<long long>::max()))
+                                : o.sc.seed;
+    // The wave parameters travel with λ in metres, which needs the ship's length.
+    const auto ship = o.config.empty() ? harbour::dynamics::ship_params{}
+                                       : harbour::config::load_ship_file(o.config);
+    o.hull = harbour::scenario::hull_from_ship(ship);
+    if (std::find(o.conditions.begin(), o.conditions.end(), harbour::scenario::condition::waves)
+        != o.conditions.end()) {
+        (void)harbour::waves::make_wave_model(o.sc.waves, o.hull); // bad waves: say so now
+    }
     o.log_level = args["log-level"].as<std::string>();
     o.quiet_children = args.count("quiet") != 0;
     return o;
@@ -379,18 +445,19 @@ campaign_options parse_options(int argc, char** argv)
 
 void print_table(const std::vector<run_result>& results)
 {
-    std::printf("\n%6s %9s  %-8s %9s %9s %9s %10s %7s %5s\n", "run", "heading", "outcome",
-        "sim_t_s", "err_x_m", "err_y_m", "err_psi_deg", "steps", "gaps");
+    std::printf("\n%6s %-5s %9s  %-8s %9s %9s %9s %10s %7s %5s\n", "run", "cond", "heading",
+        "outcome", "sim_t_s", "err_x_m", "err_y_m", "err_psi_deg", "steps", "gaps");
     for (const auto& r : results) {
         const std::string steps = r.steps ? std::to_string(*r.steps) : "-";
         const std::string gaps = r.logged ? std::to_string(r.gaps) : "-";
         if (r.outcome == "-" || std::isnan(r.t_s)) {
-            std::printf("%6u %9.1f  %-8s %9s %9s %9s %10s %7s %5s\n", r.run_id, r.heading_deg,
-                r.outcome.c_str(), "-", "-", "-", "-", steps.c_str(), gaps.c_str());
+            std::printf("%6u %-5s %9.1f  %-8s %9s %9s %9s %10s %7s %5s\n", r.run_id,
+                harbour::scenario::name_of(r.condition).data(), r.heading_deg, r.outcome.c_str(),
+                "-", "-", "-", "-", steps.c_str(), gaps.c_str());
         } else {
-            std::printf("%6u %9.1f  %-8s %9.1f %+9.3f %+9.3f %+10.3f %7s %5s\n", r.run_id,
-                r.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m, r.err.psi_rad / deg,
-                steps.c_str(), gaps.c_str());
+            std::printf("%6u %-5s %9.1f  %-8s %9.1f %+9.3f %+9.3f %+10.3f %7s %5s\n", r.run_id,
+                harbour::scenario::name_of(r.condition).data(), r.heading_deg, r.outcome.c_str(),
+                r.t_s, r.err.x_m, r.err.y_m, r.err.psi_rad / deg, steps.c_str(), gaps.c_str());
         }
     }
 }
@@ -439,24 +506,48 @@ int run_campaign(int argc, char** argv)
     auto& logger = children.start(
         {"logger", hl::resolve_executable("harbour-logger", bin), common_args({"--db", o.db}), env},
         sink);
+    // In waves the wave provider is a third ShipState reader the plant waits for.
+    const bool with_waves = std::find(o.conditions.begin(), o.conditions.end(),
+                                harbour::scenario::condition::waves)
+        != o.conditions.end();
     auto& plant = children.start({"plant", hl::resolve_executable("harbour-plant", bin),
-                                     common_args({"--min-state-readers", "2"}), env},
+                                     common_args({"--min-state-readers", with_waves ? "3" : "2"}),
+                                     env},
         sink);
     auto& pilot = children.start(
         {"pilot", hl::resolve_executable("harbour-pilot", bin), common_args({}), env}, sink);
+    hl::process* wave = nullptr;
+    if (with_waves) {
+        wave = &children.start(
+            {"wave", hl::resolve_executable("harbour-wave", bin), common_args({}), env}, sink);
+    }
+    // The runs: every condition in order, each with its headings.
+    std::vector<std::pair<harbour::scenario::condition, double>> plan;
+    for (const auto c : o.conditions) {
+        if (!o.headings_deg.empty()) {
+            for (const double h : o.headings_deg) {
+                plan.emplace_back(c, h);
+            }
+        } else {
+            for (const double h_rad : o.sc.headings(c)) {
+                plan.emplace_back(c, h_rad / deg);
+            }
+        }
+    }
     std::fprintf(stdout,
-        "campaign: %zu runs, %s, domain %d, log %s (from run %u); logger pid %d, "
-        "plant pid %d, pilot pid %d\n",
-        o.headings_deg.size(),
+        "campaign: %zu runs (%s), %s, domain %d, log %s (from run %u); logger pid %d, "
+        "plant pid %d, pilot pid %d%s\n",
+        plan.size(), o.sc.name.c_str(),
         o.realtime ? ("realtime ×" + std::to_string(o.warp)).c_str() : "lockstep", o.domain,
-        o.db.c_str(), next_run, logger.pid(), plant.pid(), pilot.pid());
+        o.db.c_str(), next_run, logger.pid(), plant.pid(), pilot.pid(),
+        wave ? (", wave pid " + std::to_string(wave->pid())).c_str() : "");
     std::fflush(stdout);
 
     bus b(o.domain);
     const auto t_start = steady::now();
     {
         const auto deadline = t_start + 15s;
-        while (!b.discovered()) {
+        while (!b.discovered(with_waves)) {
             if (const auto dead = dead_child(children); !dead.empty()) {
                 throw std::runtime_error("campaign: " + dead + " exited before discovery");
             }
@@ -464,9 +555,9 @@ int run_campaign(int argc, char** argv)
                 throw std::runtime_error("campaign: interrupted");
             }
             if (steady::now() >= deadline) {
-                throw std::runtime_error("campaign: plant, pilot and logger not all discovered "
-                                         "within 15 s on domain "
-                    + domain);
+                throw std::runtime_error(std::string("campaign: plant, pilot, logger")
+                    + (with_waves ? " and wave provider" : "")
+                    + " not all discovered within 15 s on domain " + domain);
             }
             std::this_thread::sleep_for(5ms);
         }
@@ -476,20 +567,26 @@ int run_campaign(int argc, char** argv)
     }
     const double discovery_s = std::chrono::duration<double>(steady::now() - t_start).count();
 
-    const harbour::guidance::docking_goal goal{}; // the berth of DESIGN.md §7, calm 5 %
     std::vector<run_result> results;
     std::string stop_reason;
-    for (std::size_t i = 0; i < o.headings_deg.size(); ++i) {
+    for (std::size_t i = 0; i < plan.size(); ++i) {
         run_result r;
         r.run_id = next_run + static_cast<std::uint32_t>(i);
-        r.heading_deg = o.headings_deg[i];
+        r.condition = plan[i].first;
+        r.heading_deg = plan[i].second;
+        // The scenario's berth with the condition's tolerance (paper: 5 % calm, 10 % waves).
+        harbour::guidance::docking_goal goal;
+        goal.x_m = o.sc.goal.x_m;
+        goal.y_m = o.sc.goal.y_m;
+        goal.psi_rad = o.sc.goal.psi_rad;
+        goal.tolerance = o.sc.tolerance(r.condition);
         if (!stop_reason.empty()) {
             r.outcome = "-";
             results.push_back(r);
             continue;
         }
         const auto t0 = steady::now();
-        b.start(r.run_id, o, r.heading_deg, goal);
+        b.start(r.run_id, o, r.heading_deg, goal, r.condition);
         const auto deadline = t0
             + std::chrono::duration_cast<steady::duration>(
                 std::chrono::duration<double>(o.run_timeout_s));
@@ -559,12 +656,14 @@ int run_campaign(int argc, char** argv)
             stop_reason = dead + " exited";
         }
         if (std::isnan(r.t_s)) {
-            std::printf("run %u  heading %+7.1f°: %s (%s)\n", r.run_id, r.heading_deg,
-                r.outcome.c_str(), r.reason.c_str());
+            std::printf("run %u  %-5s heading %+7.1f°: %s (%s)\n", r.run_id,
+                harbour::scenario::name_of(r.condition).data(), r.heading_deg, r.outcome.c_str(),
+                r.reason.c_str());
         } else {
-            std::printf("run %u  heading %+7.1f°: %-7s t = %6.1f s  error x %+6.2f m  y %+6.2f m  "
-                        "ψ %+6.2f°  (%.2f s wall)%s%s\n",
-                r.run_id, r.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
+            std::printf("run %u  %-5s heading %+7.1f°: %-7s t = %6.1f s  error x %+6.2f m  y %+6.2f "
+                        "m  ψ %+6.2f°  (%.2f s wall)%s%s\n",
+                r.run_id, harbour::scenario::name_of(r.condition).data(), r.heading_deg,
+                r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
                 r.err.psi_rad / deg, r.wall_s, r.reason.empty() ? "" : "  ", r.reason.c_str());
         }
         std::fflush(stdout);
@@ -576,6 +675,9 @@ int run_campaign(int argc, char** argv)
     // Commander and plant first (nothing new is produced), then the logger: SIGTERM makes it
     // take what is left and commit.
     pilot.stop(3s);
+    if (wave != nullptr) {
+        wave->stop(3s);
+    }
     plant.stop(3s);
     const auto logger_exit = logger.stop(10s);
     if (!logger_exit.success()) {
