@@ -1,0 +1,205 @@
+// harbour::controller without DDS: what the controller accepts as a model, and what it commands.
+
+#include "harbour/ann/features.hpp"
+#include "harbour/common/error.hpp"
+#include "harbour/controller/ann_policy.hpp"
+#include "harbour/controller/controller_model.hpp"
+#include "harbour/controller/model_updates.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace ann = harbour::ann;
+namespace ctl = harbour::controller;
+using harbour::common::domain_error;
+using harbour::common::input_error;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+// A linear model y = W·standardised(x) + b, written in physical units through the scalers:
+// with W = 0 it commands (rudder, rpm) = output mean whatever the state.
+ann::model constant_model(double rudder, double rpm, ann::feature_set set = ann::feature_set::paper)
+{
+    ann::model m;
+    m.feature_set = std::string(ann::to_string(set));
+    m.features = ann::feature_quantities(set);
+    m.targets = ann::target_quantities();
+    const int n = static_cast<int>(m.features.size());
+    m.network = ann::mlp({n, 2}, ann::activation::identity);
+    m.network.layers()[0].weights.setZero();
+    m.network.layers()[0].bias.setZero();
+    m.input_scaler.mean = Eigen::VectorXd::Zero(n);
+    m.input_scaler.scale = Eigen::VectorXd::Ones(n);
+    m.output_scaler.mean = Eigen::Vector2d(rudder, rpm);
+    m.output_scaler.scale = Eigen::Vector2d(1.0, 1.0);
+    return m;
+}
+
+std::string refusal(const ann::model& m)
+{
+    try {
+        ctl::prepare(m, "m", 1, "m.json");
+    } catch (const input_error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+const harbour::guidance::docking_goal berth{};
+const harbour::dynamics::state somewhere{10.0, 5.0, 0.3, 2.0, 0.1, 0.01};
+
+ctl::step_context step(std::int64_t k, bool realtime = false, double age_s = 0.0)
+{
+    return ctl::step_context{"boat1", 7, k, 0.1 * static_cast<double>(k), realtime, age_s};
+}
+
+} // namespace
+
+TEST(controller_model, accepts_every_feature_recipe_and_reads_its_outputs)
+{
+    for (auto set :
+        {ann::feature_set::paper, ann::feature_set::kinematic, ann::feature_set::berth}) {
+        const auto m = ctl::prepare(constant_model(0.1, 450.0, set), "m", 1, "m.json");
+        const auto c = ctl::predict_command(*m, somewhere, berth);
+        EXPECT_DOUBLE_EQ(c.rudder_rad, 0.1);
+        EXPECT_DOUBLE_EQ(c.rpm, 450.0);
+    }
+}
+
+TEST(controller_model, converts_target_units_and_finds_targets_by_name)
+{
+    auto m = constant_model(10.0, 7.5); // rudder 10 deg, 7.5 rev/s
+    m.targets = {{"rudder", "deg"}, {"rpm", "rev/s"}};
+    auto c = ctl::predict_command(*ctl::prepare(m, "m", 1, "m.json"), somewhere, berth);
+    EXPECT_NEAR(c.rudder_rad, 10.0 * deg, 1e-15);
+    EXPECT_DOUBLE_EQ(c.rpm, 450.0);
+
+    auto swapped = constant_model(300.0, -0.2); // outputs in the other order
+    swapped.targets = {{"rpm", "rpm"}, {"rudder", "rad"}};
+    c = ctl::predict_command(*ctl::prepare(swapped, "m", 1, "m.json"), somewhere, berth);
+    EXPECT_DOUBLE_EQ(c.rudder_rad, -0.2);
+    EXPECT_DOUBLE_EQ(c.rpm, 300.0);
+}
+
+TEST(controller_model, refuses_inputs_the_state_cannot_supply)
+{
+    auto m = constant_model(0, 0);
+    m.feature_set = "sonar";
+    EXPECT_NE(refusal(m).find("the state cannot supply"), std::string::npos) << refusal(m);
+    EXPECT_NE(refusal(m).find("sonar"), std::string::npos);
+
+    m = constant_model(0, 0);
+    m.features[2] = {"depth", "m"}; // recipe name right, quantities wrong
+    EXPECT_NE(refusal(m).find("depth [m]"), std::string::npos) << refusal(m);
+
+    m = constant_model(0, 0);
+    m.features[2].unit = "deg"; // the recipe feeds rad
+    EXPECT_NE(refusal(m).find("psi [deg]"), std::string::npos) << refusal(m);
+}
+
+TEST(controller_model, refuses_unknown_targets_and_units)
+{
+    auto m = constant_model(0, 0);
+    m.targets[1] = {"throttle", "%"};
+    EXPECT_NE(refusal(m).find("throttle"), std::string::npos) << refusal(m);
+    m = constant_model(0, 0);
+    m.targets[0].unit = "grad";
+    EXPECT_NE(refusal(m).find("'grad'"), std::string::npos) << refusal(m);
+    EXPECT_EQ(refusal(constant_model(0, 0)), "");
+}
+
+TEST(controller_model, file_errors_name_the_file)
+{
+    try {
+        ctl::load_file("/nonexistent/model.json");
+        FAIL();
+    } catch (const input_error& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/model.json"), std::string::npos);
+    }
+    const std::string text = ann::to_text(constant_model(0, 400));
+    EXPECT_THROW(ctl::parse_update(text.substr(0, text.size() / 2), "m", 2), input_error);
+    EXPECT_EQ(ctl::parse_update(text, "m", 2)->version, 2u);
+}
+
+TEST(ann_policy, clamps_to_the_ship_limits_and_counts)
+{
+    ctl::policy_options o; // default limits: ±35°, rpm [0, 1200]
+    ctl::ann_policy p(o, ctl::prepare(constant_model(50 * deg, 2000), "big", 1, "big"));
+    auto c = p.decide(step(0), somewhere, berth);
+    EXPECT_DOUBLE_EQ(c.rudder_rad, o.lim.rudder_max_rad);
+    EXPECT_DOUBLE_EQ(c.rpm, o.lim.rpm_max);
+    ctl::ann_policy q(o, ctl::prepare(constant_model(-50 * deg, -30), "neg", 1, "neg"));
+    c = q.decide(step(0), somewhere, berth);
+    EXPECT_DOUBLE_EQ(c.rudder_rad, -o.lim.rudder_max_rad);
+    EXPECT_DOUBLE_EQ(c.rpm, 0.0);
+    q.decide(step(1), somewhere, berth);
+    EXPECT_EQ(q.counters().rudder_clamped.load(), 2u);
+    EXPECT_EQ(q.counters().rpm_clamped.load(), 2u);
+    EXPECT_NE(q.summary().find("rudder clamped 2, rpm clamped 2"), std::string::npos);
+}
+
+TEST(ann_policy, stale_real_time_state_gives_rpm_0_with_rudder_held)
+{
+    ctl::ann_policy p({}, ctl::prepare(constant_model(0.2, 500), "m", 1, "m"));
+    EXPECT_DOUBLE_EQ(p.decide(step(0, true, 0.01), somewhere, berth).rpm, 500.0);
+    const auto c = p.decide(step(1, true, 0.8), somewhere, berth);
+    EXPECT_DOUBLE_EQ(c.rpm, 0.0);
+    EXPECT_DOUBLE_EQ(c.rudder_rad, 0.2);
+    // Lockstep never goes stale (the plant waits for the answer).
+    EXPECT_DOUBLE_EQ(p.decide(step(2, false, 5.0), somewhere, berth).rpm, 500.0);
+    EXPECT_EQ(p.counters().stale.load(), 1u);
+}
+
+TEST(ann_policy, non_finite_output_is_a_domain_error)
+{
+    auto m = constant_model(0, 400);
+    m.network.layers()[0].weights(1, 0) = 1e308; // rpm ∝ x: overflows for any x ≥ 2
+    ctl::ann_policy p({}, ctl::prepare(m, "m", 1, "m"));
+    EXPECT_THROW(p.decide(step(0), somewhere, berth), domain_error);
+    EXPECT_EQ(p.counters().non_finite.load(), 1u);
+}
+
+TEST(ann_policy, no_model_gives_rpm_0)
+{
+    ctl::ann_policy p({}, nullptr);
+    EXPECT_DOUBLE_EQ(p.decide(step(0), somewhere, berth).rpm, 0.0);
+    EXPECT_EQ(p.counters().no_model.load(), 1u);
+}
+
+TEST(ann_policy, an_offered_model_answers_from_the_next_step_on)
+{
+    ctl::ann_policy p({}, ctl::prepare(constant_model(0, 400), "a", 1, "a"));
+    EXPECT_DOUBLE_EQ(p.decide(step(0), somewhere, berth).rpm, 400.0);
+    p.offer(ctl::prepare(constant_model(0, 333), "b", 2, "b"));
+    EXPECT_EQ(p.newest()->id, "b");
+    EXPECT_DOUBLE_EQ(p.decide(step(1), somewhere, berth).rpm, 333.0);
+    // Two offers between steps: the later one wins.
+    p.offer(ctl::prepare(constant_model(0, 111), "c", 3, "c"));
+    p.offer(ctl::prepare(constant_model(0, 222), "d", 4, "d"));
+    EXPECT_DOUBLE_EQ(p.decide(step(2), somewhere, berth).rpm, 222.0);
+    EXPECT_EQ(p.counters().swaps.load(), 2u);
+}
+
+TEST(model_loader, good_update_taken_bad_one_refused_old_model_kept)
+{
+    ctl::ann_policy p({}, ctl::prepare(constant_model(0, 400), "a", 1, "a"));
+    ctl::model_loader loader(p);
+    auto unknown = constant_model(0, 999);
+    unknown.feature_set = "lidar";
+    loader.submit(ann::to_text(unknown), "x", 2);
+    loader.submit("{\"format\": \"harbour-ann-model\", \"version\"", "y", 3); // truncated
+    ASSERT_TRUE(loader.wait_idle(5s));
+    EXPECT_EQ(loader.counters().rejected.load(), 2u);
+    EXPECT_DOUBLE_EQ(p.decide(step(0), somewhere, berth).rpm, 400.0);
+    loader.submit(ann::to_text(constant_model(0, 333)), "z", 4);
+    ASSERT_TRUE(loader.wait_idle(5s));
+    EXPECT_EQ(loader.counters().accepted.load(), 1u);
+    EXPECT_DOUBLE_EQ(p.decide(step(1), somewhere, berth).rpm, 333.0);
+}
