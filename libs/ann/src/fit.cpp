@@ -157,6 +157,9 @@ std::vector<evaluation> run_grid(const prepared_data& data, const std::vector<ar
                     results[c].train_mse = results[c].validation_mse = results[c].test_mse = nan;
                     results[c].error = e.what();
                 }
+                if (progress) {
+                    progress(c, 0, std::numeric_limits<double>::quiet_NaN());
+                }
             } catch (...) {
                 std::lock_guard lock(error_mutex);
                 if (!error) {

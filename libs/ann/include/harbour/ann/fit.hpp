@@ -56,7 +56,8 @@ struct evaluation {
 evaluation train_and_evaluate(
     const prepared_data& data, const architecture& arch, const train_options& options);
 
-// Called from worker threads: configuration index, its epoch, the epoch's training loss.
+// Called from worker threads: configuration index, its epoch (1-based), the epoch's training
+// loss; and once with epoch 0 when that configuration is finished (trained, stopped or diverged).
 using grid_progress = std::function<void(std::size_t config, int epoch, double train_loss)>;
 
 // Trains every architecture with the same options (the same seed for each, as sklearn with a

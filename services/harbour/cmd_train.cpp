@@ -1,0 +1,614 @@
+// `harbour train`: trains the paper's MLP (or its whole 100-configuration grid) on logged runs and
+// writes the model file a controller loads (docs/training.md).
+//
+//   harbour train --db LOG --condition calm --out model.json [--grid paper] [--report DIR] ...
+//
+// Data: states ⋈ commands of the selected runs (libs/dataset), features by recipe, split random
+// (over samples) or by-run (whole runs held out), with a validation part taken from the training
+// side. Scalers are fitted on the training part. A grid selects by validation error and records
+// the paper's choice (lowest training error) beside it.
+
+#include "command.hpp"
+#include "harbour/ann/features.hpp"
+#include "harbour/ann/fit.hpp"
+#include "harbour/ann/isa.hpp"
+#include "harbour/ann/model.hpp"
+#include "harbour/common/error.hpp"
+#include "harbour/common/parse.hpp"
+#include "harbour/dataset/dataset.hpp"
+
+#include <cxxopts.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace ann = harbour::ann;
+namespace ds = harbour::dataset;
+using harbour::common::input_error;
+using json = nlohmann::json;
+
+struct train_config {
+    std::string db;
+    ds::selection selection;
+    ann::feature_set features = ann::feature_set::paper;
+    ds::split_options split;
+    ann::architecture arch;
+    bool grid = false;
+    ann::train_options train;
+    int jobs = 1;
+    std::string out;
+    std::string report_dir;
+    std::string export_csv;
+    bool quiet = false;
+    std::string command_line;
+};
+
+std::string flag_value(const cxxopts::ParseResult& args, const char* name)
+{
+    return args[name].as<std::string>();
+}
+
+train_config parse_options(int argc, char** argv)
+{
+    cxxopts::Options opts(argv[0],
+        "Train the ANN (MLP: state → rudder, rpm) on logged runs and write its model file.");
+    // clang-format off
+    opts.add_options()
+        ("db", "log database (SQLite) written by harbour-logger / harbour campaign",
+         cxxopts::value<std::string>())
+        ("condition", "runs to use: calm, waves or all", cxxopts::value<std::string>())
+        ("commander", "only runs steered by this commander (e.g. pilot; default: any)",
+         cxxopts::value<std::string>()->default_value(""))
+        ("docked-only", "only runs whose outcome is DOCKED")
+        ("features", "input recipe: paper (x, y, ψ), kinematic (+ u, v, r) or berth (pose in the "
+         "berth frame + u, v, r)", cxxopts::value<std::string>()->default_value("paper"))
+        ("split", "random (over samples, the paper's) or by-run (whole runs held out)",
+         cxxopts::value<std::string>()->default_value("random"))
+        ("test-fraction", "part held out for the test error, of samples or runs (-)",
+         cxxopts::value<std::string>()->default_value("0.25"))
+        ("validation-fraction", "part of the rest held out for validation / selection (-; 0: "
+         "none)", cxxopts::value<std::string>()->default_value("0.1"))
+        ("epochs", "passes over the training data", cxxopts::value<std::string>()->default_value("5000"))
+        ("layers", "hidden layers", cxxopts::value<std::string>()->default_value("5"))
+        ("width", "units per hidden layer", cxxopts::value<std::string>()->default_value("15"))
+        ("activation", "hidden activation: relu, tanh, logistic or identity",
+         cxxopts::value<std::string>()->default_value("relu"))
+        ("grid", "train a grid instead of one network: paper (4 activations × 1..5 layers × "
+         "3..15 units)", cxxopts::value<std::string>())
+        ("seed", "seed of the split, initial weights and batch order (-)",
+         cxxopts::value<std::string>()->default_value("0"))
+        ("jobs", "threads for --grid (default: all cores)", cxxopts::value<std::string>())
+        ("batch-size", "Adam minibatch (samples; min(this, training samples) is used)",
+         cxxopts::value<std::string>()->default_value("200"))
+        ("alpha", "L2 penalty (-)", cxxopts::value<std::string>()->default_value("1e-4"))
+        ("learning-rate", "Adam step size (-)", cxxopts::value<std::string>()->default_value("1e-3"))
+        ("early-stopping", "stop when the validation error stops improving; keep the best weights")
+        ("patience", "early stopping: epochs without improvement > tol before stopping",
+         cxxopts::value<std::string>()->default_value("10"))
+        ("tol", "early stopping: improvement that counts (standardised MSE)",
+         cxxopts::value<std::string>()->default_value("1e-4"))
+        ("out", "model file to write (JSON)", cxxopts::value<std::string>())
+        ("report", "directory for metrics.json, loss.csv and (grid) grid.csv",
+         cxxopts::value<std::string>())
+        ("export-dataset", "also write the samples with their split part as CSV",
+         cxxopts::value<std::string>())
+        ("quiet", "no progress line on stderr")
+        ("h,help", "this help");
+    // clang-format on
+    cxxopts::ParseResult args;
+    try {
+        args = opts.parse(argc, argv);
+    } catch (const cxxopts::exceptions::exception& e) {
+        throw input_error(e.what());
+    }
+    if (args.count("help")) {
+        std::cout << opts.help()
+                  << "The model's metrics are mean squared errors on the standardised targets, "
+                     "averaged over samples and both outputs (train_mse, validation_mse, "
+                     "test_mse). With --grid the model written is the configuration with the "
+                     "lowest validation error; the paper's choice (lowest training error) is "
+                     "recorded beside it (and written as DIR/paper_choice_model.json with "
+                     "--report). Training follows scikit-learn's MLPRegressor (Adam, "
+                     "β 0.9/0.999, ε 1e-8, Glorot init, shuffled batches).\n";
+        std::exit(harbour::common::exit_ok);
+    }
+    if (!args.unmatched().empty()) {
+        throw input_error("unexpected argument '" + args.unmatched().front() + "'");
+    }
+    for (const char* required : {"db", "condition", "out"}) {
+        if (!args.count(required)) {
+            throw input_error(std::string("--") + required + " is required (see --help)");
+        }
+    }
+    namespace hc = harbour::common;
+    train_config c;
+    for (int i = 0; i < argc; ++i) {
+        c.command_line += (i ? " " : "") + std::string(argv[i]);
+    }
+    c.db = flag_value(args, "db");
+    c.selection.condition = ds::condition_from_string(flag_value(args, "condition"));
+    c.selection.commander = flag_value(args, "commander");
+    c.selection.only_docked = args.count("docked-only") > 0;
+    c.features = ann::feature_set_from_string(flag_value(args, "features"));
+    c.split.kind = ds::split_from_string(flag_value(args, "split"));
+    c.split.test_fraction = hc::parse_number(flag_value(args, "test-fraction"), "--test-fraction");
+    c.split.validation_fraction
+        = hc::parse_number(flag_value(args, "validation-fraction"), "--validation-fraction");
+    const auto seed = hc::parse_integer(
+        flag_value(args, "seed"), "--seed", 0, std::numeric_limits<long long>::max());
+    c.split.seed = static_cast<std::uint64_t>(seed);
+    c.train.seed = static_cast<std::uint64_t>(seed);
+    c.train.epochs
+        = static_cast<int>(hc::parse_integer(flag_value(args, "epochs"), "--epochs", 1, 10000000));
+    c.train.batch_size = static_cast<int>(
+        hc::parse_integer(flag_value(args, "batch-size"), "--batch-size", 1, 1000000));
+    c.train.alpha = hc::parse_number(flag_value(args, "alpha"), "--alpha");
+    if (c.train.alpha < 0.0) {
+        throw input_error("--alpha must be ≥ 0");
+    }
+    c.train.adam.learning_rate
+        = hc::parse_number(flag_value(args, "learning-rate"), "--learning-rate");
+    if (!(c.train.adam.learning_rate > 0.0)) {
+        throw input_error("--learning-rate must be > 0");
+    }
+    c.train.patience = static_cast<int>(
+        hc::parse_integer(flag_value(args, "patience"), "--patience", 0, 1000000));
+    c.train.tol = hc::parse_number(flag_value(args, "tol"), "--tol");
+    if (args.count("early-stopping")) {
+        c.train.stop = ann::stopping::validation;
+        if (!(c.split.validation_fraction > 0.0)) {
+            throw input_error(
+                "--early-stopping needs a validation part (--validation-fraction > 0)");
+        }
+    }
+    c.arch.layers
+        = static_cast<int>(hc::parse_integer(flag_value(args, "layers"), "--layers", 1, 100));
+    c.arch.width
+        = static_cast<int>(hc::parse_integer(flag_value(args, "width"), "--width", 1, 100000));
+    try {
+        c.arch.hidden = ann::activation_from_string(flag_value(args, "activation"));
+    } catch (const input_error& e) {
+        throw input_error(std::string("--activation: ") + e.what());
+    }
+    if (args.count("grid")) {
+        if (flag_value(args, "grid") != "paper") {
+            throw input_error("--grid: '" + flag_value(args, "grid")
+                + "' is not a known grid "
+                  "(expected paper)");
+        }
+        for (const char* single : {"layers", "width", "activation"}) {
+            if (args[single].count()) {
+                throw input_error(std::string("--") + single
+                    + " and --grid exclude each other "
+                      "(the grid sets every architecture)");
+            }
+        }
+        if (!(c.split.validation_fraction > 0.0)) {
+            throw input_error("--grid selects by validation error: --validation-fraction must "
+                              "be > 0");
+        }
+        c.grid = true;
+    }
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    c.jobs = args.count("jobs")
+        ? static_cast<int>(hc::parse_integer(flag_value(args, "jobs"), "--jobs", 1, 1024))
+        : static_cast<int>(cores);
+    c.out = flag_value(args, "out");
+    if (args.count("report")) {
+        c.report_dir = flag_value(args, "report");
+    }
+    if (args.count("export-dataset")) {
+        c.export_csv = flag_value(args, "export-dataset");
+    }
+    c.quiet = args.count("quiet") > 0;
+    return c;
+}
+
+std::string format_duration(double s)
+{
+    char buf[32];
+    if (!(s >= 0.0) || !std::isfinite(s)) {
+        return "?";
+    }
+    const auto t = static_cast<long long>(s + 0.5);
+    if (t >= 3600) {
+        std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+    } else if (t >= 60) {
+        std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+    } else {
+        std::snprintf(buf, sizeof buf, "%llds", t);
+    }
+    return buf;
+}
+
+// The progress line on stderr: which configuration, its epoch and loss, how long is left. Work
+// is measured by ann::epoch_cost so that a grid's estimate is not fooled by its mix of small and
+// large networks. Updated in place on a terminal, one line every 10 s otherwise.
+class progress_meter {
+public:
+    progress_meter(const std::vector<ann::architecture>& configs, int inputs, int outputs,
+        int epochs, bool enabled)
+        : configs_(configs)
+        , epochs_(epochs)
+        , enabled_(enabled)
+        , tty_(::isatty(STDERR_FILENO) != 0)
+        , epoch_(configs.size())
+        , loss_(configs.size())
+        , start_(std::chrono::steady_clock::now())
+    {
+        for (const auto& a : configs_) {
+            cost_.push_back(ann::epoch_cost(a, inputs, outputs));
+            total_ += cost_.back();
+        }
+        for (std::size_t i = 0; i < configs_.size(); ++i) {
+            epoch_[i] = 0;
+            loss_[i] = std::numeric_limits<double>::quiet_NaN();
+        }
+        if (enabled_) {
+            thread_ = std::thread([this] { loop(); });
+        }
+    }
+    ~progress_meter() { stop(); }
+
+    void update(std::size_t config, int epoch, double loss)
+    {
+        epoch_[config].store(epoch, std::memory_order_relaxed);
+        loss_[config].store(loss, std::memory_order_relaxed);
+    }
+    void finished(std::size_t config) { epoch_[config].store(epochs_, std::memory_order_relaxed); }
+
+    void stop()
+    {
+        if (!thread_.joinable()) {
+            return;
+        }
+        {
+            std::lock_guard lock(mutex_);
+            stopping_ = true;
+        }
+        wake_.notify_all();
+        thread_.join();
+        if (tty_) {
+            std::fputs("\r\033[K", stderr);
+        }
+    }
+
+private:
+    void loop()
+    {
+        const auto period = tty_ ? std::chrono::seconds(1) : std::chrono::seconds(10);
+        std::unique_lock lock(mutex_);
+        while (!wake_.wait_for(lock, period, [this] { return stopping_; })) {
+            print();
+        }
+    }
+
+    void print()
+    {
+        double done = 0.0;
+        std::size_t finished = 0, running = 0, latest = configs_.size();
+        int latest_epoch = 0;
+        for (std::size_t i = 0; i < configs_.size(); ++i) {
+            const int e = epoch_[i].load(std::memory_order_relaxed);
+            done += cost_[i] * static_cast<double>(e) / epochs_;
+            if (e >= epochs_) {
+                ++finished;
+            } else if (e > 0) {
+                ++running;
+                if (latest == configs_.size() || e > latest_epoch) {
+                    latest = i;
+                    latest_epoch = e;
+                }
+            }
+        }
+        const double elapsed
+            = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const double fraction = done / total_;
+        const double left = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : NAN;
+        char line[256];
+        int n = 0;
+        if (configs_.size() > 1) {
+            n = std::snprintf(line, sizeof line, "train: %zu/%zu configurations done, %zu running",
+                finished, configs_.size(), running);
+        } else {
+            n = std::snprintf(line, sizeof line, "train:");
+        }
+        if (latest < configs_.size() && n >= 0 && n < static_cast<int>(sizeof line)) {
+            n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n),
+                " | %s epoch %d/%d loss %.5f", ann::describe(configs_[latest]).c_str(),
+                latest_epoch, epochs_, loss_[latest].load(std::memory_order_relaxed));
+        }
+        std::fprintf(stderr, "%s%s | %s elapsed, ~%s left%s", tty_ ? "\r\033[K" : "", line,
+            format_duration(elapsed).c_str(), format_duration(left).c_str(), tty_ ? "" : "\n");
+        std::fflush(stderr);
+    }
+
+    std::vector<ann::architecture> configs_;
+    int epochs_;
+    bool enabled_;
+    bool tty_;
+    std::vector<double> cost_;
+    double total_ = 0.0;
+    std::vector<std::atomic<int>> epoch_;
+    std::vector<std::atomic<double>> loss_;
+    std::chrono::steady_clock::time_point start_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool stopping_ = false;
+    std::thread thread_;
+};
+
+json number_or_null(double v)
+{
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+json evaluation_json(const ann::evaluation& e)
+{
+    const auto& h = e.result.history;
+    return json{{"architecture", ann::describe(e.arch)}, {"train_mse", number_or_null(e.train_mse)},
+        {"validation_mse", number_or_null(e.validation_mse)},
+        {"test_mse", number_or_null(e.test_mse)},
+        {"final_train_loss", h.empty() ? json(nullptr) : number_or_null(h.back().train_loss)},
+        {"train_seconds", e.result.seconds}, {"epochs_run", e.result.epochs_run},
+        {"best_epoch", e.result.best_epoch}, {"stopped_early", e.result.stopped_early}};
+}
+
+// Mean squared error per target in physical units (rad², rpm²) on the test part.
+json physical_test_mse(const ann::model& m, const ann::split_data& raw)
+{
+    if (raw.x_test.cols() == 0) {
+        return nullptr;
+    }
+    const Eigen::MatrixXd p = m.predict_batch(raw.x_test);
+    json j = json::object();
+    for (Eigen::Index t = 0; t < p.rows(); ++t) {
+        const double mse
+            = (p.row(t) - raw.y_test.row(t)).squaredNorm() / static_cast<double>(p.cols());
+        j[m.targets[static_cast<std::size_t>(t)].name + "_"
+            + m.targets[static_cast<std::size_t>(t)].unit + "2"]
+            = mse;
+    }
+    return j;
+}
+
+std::string utc_now()
+{
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+json training_json(const train_config& c, const ann::architecture& a)
+{
+    return json{{"hidden_layers", a.layers}, {"width", a.width},
+        {"activation", std::string(ann::to_string(a.hidden))}, {"epochs", c.train.epochs},
+        {"batch_size", c.train.batch_size}, {"alpha", c.train.alpha}, {"solver", "adam"},
+        {"learning_rate", c.train.adam.learning_rate}, {"beta1", c.train.adam.beta1},
+        {"beta2", c.train.adam.beta2}, {"epsilon", c.train.adam.epsilon},
+        {"shuffle", c.train.shuffle}, {"init", "glorot-uniform (sklearn)"},
+        {"early_stopping", c.train.stop == ann::stopping::validation},
+        {"patience", c.train.patience}, {"tol", c.train.tol}};
+}
+
+ann::model make_model(const train_config& c, const ds::samples& s, const ann::prepared_data& p,
+    const ann::evaluation& e, json metrics, json provenance)
+{
+    ann::model m;
+    m.network = e.result.network;
+    m.input_scaler = p.input_scaler;
+    m.output_scaler = p.output_scaler;
+    m.features = ann::feature_quantities(s.features);
+    m.targets = ann::target_quantities();
+    m.feature_set = std::string(ann::to_string(s.features));
+    m.metrics = std::move(metrics);
+    m.training = training_json(c, e.arch);
+    m.provenance = std::move(provenance);
+    return m;
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text)
+{
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) {
+        throw input_error("cannot write " + path.string());
+    }
+}
+
+void write_loss_csv(const std::filesystem::path& path, const ann::train_result& r)
+{
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+    if (!f) {
+        throw input_error("cannot write " + path.string());
+    }
+    std::fputs("epoch,train_loss,train_mse,validation_mse\n", f.get());
+    for (const auto& h : r.history) {
+        std::fprintf(f.get(), "%d,%.9g,%.9g,", h.epoch, h.train_loss, h.train_mse);
+        if (std::isfinite(h.validation_mse)) {
+            std::fprintf(f.get(), "%.9g", h.validation_mse);
+        }
+        std::fputc('\n', f.get());
+    }
+}
+
+void write_grid_csv(const std::filesystem::path& path, const std::vector<ann::evaluation>& all,
+    std::size_t chosen, std::size_t paper)
+{
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+    if (!f) {
+        throw input_error("cannot write " + path.string());
+    }
+    std::fputs("index,activation,layers,width,train_mse,validation_mse,test_mse,final_train_loss,"
+               "epochs_run,best_epoch,train_seconds,selected,paper_choice,error\n",
+        f.get());
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        const auto& e = all[i];
+        const double loss = e.result.history.empty() ? NAN : e.result.history.back().train_loss;
+        std::fprintf(f.get(), "%zu,%s,%d,%d,%.9g,%.9g,%.9g,%.9g,%d,%d,%.3f,%d,%d,%s\n", i,
+            std::string(ann::to_string(e.arch.hidden)).c_str(), e.arch.layers, e.arch.width,
+            e.train_mse, e.validation_mse, e.test_mse, loss, e.result.epochs_run,
+            e.result.best_epoch, e.result.seconds, i == chosen ? 1 : 0, i == paper ? 1 : 0,
+            e.error.c_str());
+    }
+}
+
+int run_train(int argc, char** argv)
+{
+    const train_config c = parse_options(argc, argv);
+    const auto t0 = std::chrono::steady_clock::now();
+
+    const ds::samples s = ds::load(c.db, c.selection, c.features);
+    const ds::split sp = ds::make_split(s, c.split);
+    if (!c.export_csv.empty()) {
+        ds::write_csv(c.export_csv, s, sp);
+    }
+    const ann::split_data raw = ds::gather(s, sp);
+    const ann::prepared_data p = ann::prepare(raw);
+    std::printf("data: %s, %zu runs, %lld samples (%s features) → train %zu, validation %zu, test "
+                "%zu (%s split, seed %llu)%s\n",
+        c.db.c_str(), s.runs.size(), static_cast<long long>(s.x.cols()),
+        std::string(ann::to_string(c.features)).c_str(), sp.train.size(), sp.validation.size(),
+        sp.test.size(), std::string(ds::to_string(sp.options.kind)).c_str(),
+        static_cast<unsigned long long>(c.split.seed),
+        s.dropped_non_finite
+            ? (" — " + std::to_string(s.dropped_non_finite) + " non-finite rows skipped").c_str()
+            : "");
+    if (sp.options.kind == ds::split_kind::by_run) {
+        auto list = [](const std::vector<std::int64_t>& ids) {
+            std::string out;
+            for (auto id : ids) {
+                out += (out.empty() ? "" : ",") + std::to_string(id);
+            }
+            return out;
+        };
+        std::printf("runs: train %s | validation %s | test %s\n", list(sp.train_runs).c_str(),
+            list(sp.validation_runs).c_str(), list(sp.test_runs).c_str());
+    }
+    std::fflush(stdout);
+
+    const std::vector<ann::architecture> configs
+        = c.grid ? ann::paper_grid() : std::vector<ann::architecture>{c.arch};
+    progress_meter meter(configs, static_cast<int>(p.x_train.rows()),
+        static_cast<int>(p.y_train.rows()), c.train.epochs, !c.quiet);
+    std::vector<ann::evaluation> results;
+    if (c.grid) {
+        results = ann::run_grid(
+            p, configs, c.train, c.jobs, [&](std::size_t i, int epoch, double loss) {
+                if (epoch == 0) {
+                    meter.finished(i);
+                } else {
+                    meter.update(i, epoch, loss);
+                }
+            });
+    } else {
+        ann::train_options o = c.train;
+        o.on_epoch = [&](int epoch, double loss, double) { meter.update(0, epoch, loss); };
+        results.push_back(ann::train_and_evaluate(p, c.arch, o));
+        if (!results.back().error.empty()) {
+            throw harbour::common::domain_error(results.back().error);
+        }
+    }
+    meter.stop();
+    const double wall
+        = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    const std::size_t chosen = c.grid ? ann::best_by_validation(results) : 0;
+    const std::size_t paper = c.grid ? ann::best_by_training(results) : 0;
+    const ann::evaluation& best = results[chosen];
+
+    json provenance{{"data", ds::data_json(s, c.selection)}, {"split", ds::split_json(s, sp)},
+        {"seed", c.train.seed}, {"epochs", c.train.epochs},
+        {"grid", c.grid ? json("paper") : json(nullptr)}, {"created_utc", utc_now()},
+        {"harbour_version", "0.1.0"}, {"kernel_isa", std::string(ann::kernel_isa())},
+        {"command", c.command_line}};
+    auto metrics_for = [&](const ann::evaluation& e, const char* selected_by) {
+        json m = evaluation_json(e);
+        m["mse_definition"] = "mean over samples and outputs of the squared error on the "
+                              "standardised targets (no 1/2, no L2 term)";
+        m["final_train_loss_definition"] = "scikit-learn's loss_: 1/2 mean squared error + "
+                                           "alpha/(2 n_batch) sum W^2, averaged over the last "
+                                           "epoch's batches";
+        if (c.grid) {
+            m["selected_by"] = selected_by;
+            m["grid"]
+                = json{{"configurations", results.size()}, {"jobs", c.jobs}, {"wall_seconds", wall},
+                    {"selected_by_validation", evaluation_json(results[chosen])},
+                    {"paper_choice_by_training", evaluation_json(results[paper])}};
+        }
+        return m;
+    };
+    json metrics = metrics_for(best, "validation_mse");
+    ann::model model = make_model(c, s, p, best, metrics, provenance);
+    model.metrics["test_mse_physical"] = physical_test_mse(model, raw);
+    ann::save_model(model, c.out);
+
+    if (!c.report_dir.empty()) {
+        std::filesystem::path dir(c.report_dir);
+        std::error_code ec;
+        std::filesystem::create_directories(dir, ec);
+        if (ec) {
+            throw input_error("--report: cannot create " + dir.string() + ": " + ec.message());
+        }
+        write_text(dir / "metrics.json",
+            json{{"metrics", model.metrics}, {"training", model.training},
+                {"provenance", provenance}}
+                    .dump(1)
+                + "\n");
+        write_loss_csv(dir / "loss.csv", best.result);
+        if (c.grid) {
+            write_grid_csv(dir / "grid.csv", results, chosen, paper);
+            ann::model pm = make_model(
+                c, s, p, results[paper], metrics_for(results[paper], "train_mse"), provenance);
+            pm.metrics["test_mse_physical"] = physical_test_mse(pm, raw);
+            ann::save_model(pm, (dir / "paper_choice_model.json").string());
+            write_loss_csv(dir / "paper_choice_loss.csv", results[paper].result);
+        }
+    }
+
+    auto line = [](const char* label, const ann::evaluation& e) {
+        std::printf(
+            "%s%s: train_mse %.6f  validation_mse %.6f  test_mse %.6f  (%d epochs, %.1f s)\n",
+            label, ann::describe(e.arch).c_str(), e.train_mse, e.validation_mse, e.test_mse,
+            e.result.epochs_run, e.result.seconds);
+    };
+    if (c.grid) {
+        std::size_t failed = 0;
+        for (const auto& e : results) {
+            failed += e.error.empty() ? 0 : 1;
+        }
+        std::printf("grid: %zu configurations × %d epochs on %d threads in %s%s\n", results.size(),
+            c.train.epochs, c.jobs, format_duration(wall).c_str(),
+            failed ? (" (" + std::to_string(failed) + " diverged)").c_str() : "");
+        line("selected (lowest validation error): ", best);
+        line("paper's choice (lowest training error): ", results[paper]);
+    } else {
+        line("", best);
+    }
+    std::printf("model: %s\n", c.out.c_str());
+    return harbour::common::exit_ok;
+}
+
+const harbour::cli::registrar reg(
+    "train", "train the ANN (one network or the paper's grid) on a log", run_train);
+
+} // namespace

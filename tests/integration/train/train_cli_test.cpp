@@ -1,0 +1,273 @@
+// `harbour train` as a user runs it: the real binary on a log written by the real logstore
+// writer. Checks the model file, the report, the grid and its thread-count independence, and that
+// every bad input is one line on stderr with exit status 2.
+
+#include "harbour/ann/model.hpp"
+#include "harbour/logstore/writer.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ls = harbour::logstore;
+using ::testing::HasSubstr;
+
+struct result {
+    int status = -1;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::vector<std::string> lines(const std::string& text)
+{
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+        out.push_back(l);
+    }
+    return out;
+}
+
+// `runs` calm runs from the origin at different headings; the "pilot" steers with a smooth law
+// of the pose so that there is something to learn.
+void write_log(const fs::path& db, int runs, int steps)
+{
+    ls::writer w(db.string());
+    for (int id = 1; id <= runs; ++id) {
+        ls::run_info r;
+        r.run_id = id;
+        r.vessel_id = "boat1";
+        r.condition = "calm";
+        r.psi0 = -1.2 + 0.4 * id;
+        r.commander = "pilot";
+        r.mode = "lockstep";
+        w.begin_run(r);
+        w.set_goal(id, "boat1", 75.0, 35.0, 0.2617993877991494, 0.05);
+        double x = 0, y = 0, psi = r.psi0;
+        for (int k = 0; k <= steps; ++k) {
+            ls::state_row s{id, k, 0.1 * k, x, y, psi, 2.0, 0.0, 0.0};
+            w.add_state(s);
+            const double rudder = 0.3 * std::tanh(0.02 * (y - 0.4 * x) - 0.5 * psi);
+            const double rpm = 250.0 + 350.0 * std::exp(-0.0004 * (x * x + y * y));
+            if (k < steps) {
+                w.add_command(ls::command_row{id, k, 0.1 * k, rudder, rpm, "PILOT"});
+            }
+            x += 0.2 * std::cos(psi);
+            y += 0.2 * std::sin(psi);
+            psi -= 0.05 * rudder;
+        }
+        ls::event_row e;
+        e.run_id = id;
+        e.kind = "DOCKED";
+        e.step = steps;
+        e.origin = "pilot";
+        w.add_event(e);
+    }
+    w.flush();
+}
+
+class TrainCli : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path()
+            / ("harbour_train_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    fs::path path(const std::string& name) const { return dir_ / name; }
+
+    // Runs harbour with argv as given (no shell), stdout/stderr to files; always waited for.
+    result run(const std::vector<std::string>& args)
+    {
+        const fs::path out = path("stdout.txt"), err = path("stderr.txt");
+        const pid_t pid = ::fork();
+        if (pid == 0) {
+            const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            ::dup2(o, 1);
+            ::dup2(e, 2);
+            std::vector<std::string> all{HARBOUR_BIN};
+            all.insert(all.end(), args.begin(), args.end());
+            std::vector<char*> argv;
+            for (auto& a : all) {
+                argv.push_back(a.data());
+            }
+            argv.push_back(nullptr);
+            ::execv(HARBOUR_BIN, argv.data());
+            ::_exit(127);
+        }
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        return result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    }
+
+    fs::path dir_;
+};
+
+} // namespace
+
+TEST_F(TrainCli, one_network_writes_a_loadable_model_and_its_report)
+{
+    write_log(path("log.db"), 4, 150);
+    const auto r = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--epochs",
+        "300", "--layers", "2", "--width", "6", "--activation", "tanh", "--seed", "3", "--out",
+        path("m.json").string(), "--report", path("rep").string(), "--quiet"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("4 runs, 600 samples"));
+    EXPECT_THAT(r.out, HasSubstr("tanh 2×6"));
+    const auto m = harbour::ann::load_model(path("m.json").string());
+    EXPECT_EQ(m.network.layer_sizes(), (std::vector<int>{3, 6, 6, 2}));
+    EXPECT_EQ(m.features[0].name, "x");
+    EXPECT_EQ(m.targets[0].unit, "rad");
+    const double test_mse = m.metrics.at("test_mse").get<double>();
+    EXPECT_GT(test_mse, 0.0);
+    EXPECT_LT(test_mse, 0.5); // learned something (an untrained network is near 1)
+    EXPECT_GT(m.metrics.at("train_seconds").get<double>(), 0.0);
+    EXPECT_EQ(m.provenance.at("split").at("kind"), "random");
+    EXPECT_EQ(m.provenance.at("seed"), 3);
+    EXPECT_EQ(m.provenance.at("epochs"), 300);
+    EXPECT_EQ(m.provenance.at("data").at("runs").size(), 4u);
+
+    const auto metrics = nlohmann::json::parse(slurp(path("rep") / "metrics.json"));
+    EXPECT_EQ(metrics.at("metrics").at("test_mse").get<double>(), test_mse);
+    const auto loss = lines(slurp(path("rep") / "loss.csv"));
+    ASSERT_EQ(loss.size(), 301u); // header + one row per epoch
+    EXPECT_EQ(loss[0], "epoch,train_loss,train_mse,validation_mse");
+    // The loss fell: last epoch's training loss below the first's.
+    auto train_loss
+        = [](const std::string& row) { return std::stod(row.substr(row.find(',') + 1)); };
+    EXPECT_LT(train_loss(loss.back()), train_loss(loss[1]));
+
+    // Same command, same seed: the same weights (the file differs only in time stamps).
+    const auto r2 = run({"train", "--db", path("log.db").string(), "--condition", "calm",
+        "--epochs", "300", "--layers", "2", "--width", "6", "--activation", "tanh", "--seed", "3",
+        "--out", path("m2.json").string(), "--quiet"});
+    ASSERT_EQ(r2.status, 0) << r2.err;
+    const auto m2 = harbour::ann::load_model(path("m2.json").string());
+    EXPECT_EQ(harbour::ann::to_json(m2).at("network"), harbour::ann::to_json(m).at("network"));
+}
+
+TEST_F(TrainCli, the_paper_grid_selects_by_validation_and_does_not_depend_on_jobs)
+{
+    write_log(path("log.db"), 5, 80);
+    auto grid = [&](const std::string& jobs, const std::string& tag) {
+        return run({"train", "--db", path("log.db").string(), "--condition", "all", "--split",
+            "by-run", "--grid", "paper", "--epochs", "3", "--jobs", jobs, "--out",
+            path("m" + tag + ".json").string(), "--report", path("rep" + tag).string(), "--quiet"});
+    };
+    const auto r1 = grid("1", "1");
+    ASSERT_EQ(r1.status, 0) << r1.err;
+    const auto r2 = grid("2", "2");
+    ASSERT_EQ(r2.status, 0) << r2.err;
+    EXPECT_THAT(r1.out, HasSubstr("grid: 100 configurations"));
+    EXPECT_THAT(r1.out, HasSubstr("paper's choice (lowest training error)"));
+
+    auto table = [&](const std::string& tag) {
+        const auto rows = lines(slurp(path("rep" + tag) / "grid.csv"));
+        // Drop the train_seconds column (11th): everything else must match.
+        std::vector<std::string> out;
+        for (const auto& row : rows) {
+            std::vector<std::string> cells;
+            std::stringstream ss(row);
+            for (std::string c; std::getline(ss, c, ',');) {
+                cells.push_back(c);
+            }
+            std::string kept;
+            for (std::size_t i = 0; i < cells.size(); ++i) {
+                if (i != 10) {
+                    kept += cells[i] + ",";
+                }
+            }
+            out.push_back(kept);
+        }
+        return out;
+    };
+    const auto t1 = table("1"), t2 = table("2");
+    ASSERT_EQ(t1.size(), 101u);
+    EXPECT_EQ(t1, t2);
+
+    // The written model is the row with the lowest validation MSE.
+    const auto m = harbour::ann::load_model(path("m1.json").string());
+    const auto rows = lines(slurp(path("rep1") / "grid.csv"));
+    double best = 1e300;
+    std::string best_arch;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        std::vector<std::string> c;
+        std::stringstream ss(rows[i]);
+        for (std::string cell; std::getline(ss, cell, ',');) {
+            c.push_back(cell);
+        }
+        const double v = std::stod(c[5]);
+        if (v < best) {
+            best = v;
+            best_arch = c[1] + " " + c[2] + "×" + c[3];
+        }
+    }
+    EXPECT_EQ(m.metrics.at("architecture"), best_arch);
+    EXPECT_EQ(m.metrics.at("selected_by"), "validation_mse");
+    EXPECT_TRUE(fs::exists(path("rep1") / "paper_choice_model.json"));
+    EXPECT_TRUE(m.metrics.at("grid").contains("paper_choice_by_training"));
+}
+
+TEST_F(TrainCli, bad_input_is_one_line_and_exit_2)
+{
+    write_log(path("one.db"), 1, 30);
+    {
+        std::ofstream(path("junk.db")) << "not a database";
+    }
+    const std::string one = path("one.db").string();
+    const std::string out = path("m.json").string();
+    struct bad_case {
+        std::vector<std::string> args;
+        std::string message;
+    };
+    const std::vector<bad_case> cases{
+        {{"train", "--db", one, "--condition", "calm", "--split", "by-run", "--out", out},
+            "needs at least 3 runs"},
+        {{"train", "--db", one, "--condition", "calm", "--split", "by-run", "--validation-fraction",
+             "0", "--out", out},
+            "needs at least 2 runs"},
+        {{"train", "--db", one, "--condition", "waves", "--out", out}, "no runs match"},
+        {{"train", "--db", path("junk.db").string(), "--condition", "calm", "--out", out},
+            "junk.db"},
+        {{"train", "--db", one, "--condition", "rough", "--out", out}, "--condition"},
+        {{"train", "--db", one, "--condition", "calm", "--activation", "swish", "--out", out},
+            "--activation"},
+        {{"train", "--db", one, "--condition", "calm", "--grid", "paper", "--layers", "2", "--out",
+             out},
+            "exclude each other"},
+        {{"train", "--db", one, "--condition", "calm", "--epochs", "0", "--out", out}, "--epochs"},
+        {{"train", "--db", one, "--condition", "calm"}, "--out is required"},
+    };
+    for (const auto& c : cases) {
+        const auto r = run(c.args);
+        EXPECT_EQ(r.status, 2) << c.message << ": " << r.err;
+        EXPECT_THAT(r.err, HasSubstr(c.message));
+        EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+        EXPECT_FALSE(fs::exists(out)) << c.message;
+    }
+}
