@@ -20,6 +20,7 @@ int main(int argc, char** argv)
         harbour::node::add_common_flags(options);
         options.add_options()("name", "origin written into the provider's RunEvents",
             cxxopts::value<std::string>()->default_value("wave"));
+        harbour::node::add_dispatch_flag(options);
         const auto result = options.parse(argc, argv);
         if (result.count("help") != 0) {
             std::printf("%s\n", options.help().c_str());
@@ -38,6 +39,7 @@ int main(int argc, char** argv)
         if (opt.name.empty() || opt.name.size() > 31) {
             throw harbour::common::input_error("--name: must be 1..31 characters");
         }
+        opt.listener_dispatch = harbour::node::read_dispatch_listener(result);
         harbour::node::setup_logging(opt.name, flags.log_level);
 
         harbour::dds::shutdown_signals signals;

@@ -1,5 +1,7 @@
 // The wave provider node: RunControl and ShipState in, WaveForce (and, for bad parameters,
-// RunEvent FAULT) out. Hot path: waitset wake → take states → evaluate the model → write.
+// RunEvent FAULT) out. Hot path (listener dispatch, the default): Cyclone's receive thread takes
+// the states → evaluates the model → writes, never blocking (dds::outbox); the loop thread
+// handles RunControl, drains what could not be sent at once, and shutdown.
 
 #include "harbour/wave_node/wave_node.hpp"
 
@@ -14,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <set>
 #include <string_view>
@@ -63,6 +66,10 @@ struct wave_node::impl {
     dds::guard_condition guard;
     dds::waitset ws;
     std::atomic<bool> stop_requested{false};
+    // Guards everything below: the loop thread and the receive callback both use it.
+    std::mutex mutex;
+    std::string fatal; // an exception from the receive callback, rethrown by run()
+    dds::outbox out; // every WaveForce and RunEvent leaves through it, in order, never blocking
     wave_counters counters;
     std::vector<std::unique_ptr<vessel_run>> vessels;
 
@@ -75,17 +82,53 @@ struct wave_node::impl {
         , t_event(pp)
         , r_control(pp, t_control, dds::qos::latched())
         , r_state(pp, t_state, dds::qos::state_stream())
-        , w_wave(pp, t_wave, dds::qos::state_stream())
-        , w_event(pp, t_event, dds::qos::events())
+        , w_wave(pp, t_wave, dds::qos::state_stream_nonblocking())
+        , w_event(pp, t_event, dds::qos::events_nonblocking())
         , c_control(r_control)
         , c_state(r_state)
         , guard(pp)
         , ws(pp)
     {
         waves::validate(opt.hull);
+        if (opt.listener_dispatch) {
+            // The lockstep hot path on Cyclone's receive thread: no hop to the loop's thread.
+            r_state.on_data_available([this] { on_states_callback(); });
+        } else {
+            ws.attach(c_state, tok_state);
+        }
         ws.attach(c_control, tok_control);
-        ws.attach(c_state, tok_state);
         ws.attach(guard, tok_guard);
+    }
+
+    // Deleting the participant first deletes the readers, and Cyclone waits for a running
+    // data-available callback: none runs while the members are destroyed.
+    ~impl() { pp.reset(); }
+
+    template <class T> void send(const dds::writer<T>& w, const T& sample)
+    {
+        if (!out.write(w, sample)) {
+            guard.trigger(); // the loop thread drains the outbox
+        }
+    }
+
+    // Takes the states that arrived and answers them. Called with `mutex` held.
+    void take_states()
+    {
+        r_state.take_each(
+            [&](const harbour_msg_ShipState& s, const dds_sample_info_t&) { on_state(s); });
+    }
+
+    void on_states_callback()
+    {
+        std::lock_guard lock(mutex);
+        try {
+            take_states();
+        } catch (const std::exception& e) {
+            if (fatal.empty()) {
+                fatal = e.what();
+            }
+            guard.trigger();
+        }
     }
 
     bool serves(std::string_view id) const { return opt.vessel.empty() || id == opt.vessel; }
@@ -116,7 +159,7 @@ struct wave_node::impl {
         e.psi = psi;
         dds::set_string_truncated(e.origin, opt.name);
         dds::set_string_truncated(e.reason, reason);
-        w_event.write(e);
+        send(w_event, e);
         spdlog::error("{} run {}: FAULT at step {}: {}", v.id, run_id, step, reason);
     }
 
@@ -264,7 +307,7 @@ struct wave_node::impl {
         w.eta_surge_m = r.eta.surge_m;
         w.eta_sway_m = r.eta.sway_m;
         w.eta_yaw_rad = r.eta.yaw_rad;
-        w_wave.write(w);
+        send(w_wave, w);
         ++counters.forces_out;
         v.last_step = s.step;
         v.eta[0] = r.eta.surge_m;
@@ -274,13 +317,22 @@ struct wave_node::impl {
 
     void run()
     {
-        spdlog::info("wave provider '{}' on domain {}, serving {} (box {:.2f} x {:.2f} x {:.3f} m)",
+        spdlog::info(
+            "wave provider '{}' on domain {}, serving {} (box {:.2f} x {:.2f} x {:.3f} m), "
+            "{} dispatch",
             opt.name, opt.domain,
             opt.vessel.empty() ? std::string("every vessel") : "'" + opt.vessel + "'",
-            opt.hull.length_m, opt.hull.breadth_m, opt.hull.draft_m);
+            opt.hull.length_m, opt.hull.breadth_m, opt.hull.draft_m,
+            opt.listener_dispatch ? "listener" : "waitset");
+        std::unique_lock lock(mutex);
         while (!stop_requested.load(std::memory_order_relaxed)
             && !dds::shutdown_signals::requested()) {
+            lock.unlock();
             const auto woke = ws.wait(dds::forever);
+            lock.lock();
+            if (!fatal.empty()) {
+                throw std::runtime_error(fatal);
+            }
             bool control = false, state = false, guarded = false;
             for (dds_attach_t t : woke) {
                 control |= t == tok_control;
@@ -298,8 +350,10 @@ struct wave_node::impl {
                                         const dds_sample_info_t&) { on_control(rc); });
             }
             if (state) {
-                r_state.take_each(
-                    [&](const harbour_msg_ShipState& s, const dds_sample_info_t&) { on_state(s); });
+                take_states();
+            }
+            if (!out.empty()) {
+                out.drain(lock);
             }
         }
         spdlog::info("{}", summary());
@@ -310,10 +364,11 @@ struct wave_node::impl {
         const auto& c = counters;
         return fmt::format("wave summary: runs {} in waves ({} rejected), {} calm; states in {} "
                            "(ignored {}, early {}); forces out {}; faults {}; model time {:.3f} s "
-                           "({:.1f} us per force)",
+                           "({:.1f} us per force); deferred writes {}",
             c.runs_started, c.runs_rejected, c.runs_calm, c.states_in, c.states_ignored,
             c.states_early, c.forces_out, c.faults, c.eval_s,
-            c.forces_out > 0 ? 1e6 * c.eval_s / static_cast<double>(c.forces_out) : 0.0);
+            c.forces_out > 0 ? 1e6 * c.eval_s / static_cast<double>(c.forces_out) : 0.0,
+            out.deferred());
     }
 };
 

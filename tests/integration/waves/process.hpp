@@ -28,6 +28,8 @@ public:
             args.push_back(const_cast<char*>(a.c_str()));
         }
         args.push_back(nullptr);
+        // Truncated here, not only in the child: a reader must never see an earlier run's log.
+        std::ofstream(log_, std::ios::trunc).close();
         pid_ = ::fork();
         if (pid_ < 0) {
             throw std::runtime_error("fork failed");

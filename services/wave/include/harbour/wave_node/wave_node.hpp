@@ -23,6 +23,9 @@ struct wave_options {
     std::string vessel; // serve only this vessel id; empty: every vessel
     waves::hull_box hull; // the boat's box and inertia (from its ship file)
     std::string name = "wave"; // origin of the provider's RunEvents
+    // Handle ShipStates on Cyclone's receive thread (lowest latency, the default) or on the
+    // loop thread after a waitset wake.
+    bool listener_dispatch = true;
 };
 
 struct wave_counters {
@@ -52,6 +55,7 @@ public:
     void stop();
     const dds::guard_condition& wake_guard() const;
 
+    // Read them after run() returned (the receive callback updates them meanwhile).
     const wave_counters& counters() const;
     std::string summary() const;
 
