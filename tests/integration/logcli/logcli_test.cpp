@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -71,13 +72,14 @@ protected:
         r1.run_id = 1;
         r1.vessel_id = "boat1";
         r1.condition = "calm";
-        r1.psi0 = -M_PI / 4;
+        r1.psi0 = -std::numbers::pi / 4;
         r1.commander = "pilot";
         r1.mode = "lockstep";
         w.begin_run(r1);
         for (std::int64_t k = 0; k <= 4; ++k) {
             const double t = 0.1 * static_cast<double>(k);
-            w.add_state({1, k, t, 1.5 * t, -0.25 * t, -M_PI / 4 + 0.01 * k, 2.0, 0.1, 0.002});
+            w.add_state(
+                {1, k, t, 1.5 * t, -0.25 * t, -std::numbers::pi / 4 + 0.01 * k, 2.0, 0.1, 0.002});
             if (k <= 3) {
                 w.add_command({1, k, t, k == 3 ? 0.0 : -0.1, k == 3 ? 0.0 : 600.0, "PILOT"});
             }
