@@ -1,0 +1,644 @@
+// harbour-controller among real processes (harbour-plant, harbour-pilot, harbour-logger) on
+// loopback, one DDS domain per case (70–75); a test-side participant plays the CLI (DockingGoal,
+// RunControl, ModelUpdate) and records what the processes publish.
+
+#include "harbour/ann/features.hpp"
+#include "harbour/ann/fit.hpp"
+#include "harbour/ann/model.hpp"
+#include "harbour/dataset/dataset.hpp"
+#include "harbour/dds/dds.hpp"
+#include "harbour/logstore/reader.hpp"
+#include "process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ann = harbour::ann;
+namespace dds = harbour::dds;
+using harbour::controller_test::process;
+using namespace std::chrono_literals;
+using steady = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+const std::string vessel = "boat1";
+
+std::string out_path(const std::string& name)
+{
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return std::string(HARBOUR_TEST_OUT_DIR) + "/" + info->name() + "_" + name;
+}
+
+std::unique_ptr<process> start(
+    const char* exe, const std::string& log_name, int domain, std::vector<std::string> extra = {})
+{
+    std::vector<std::string> argv{exe, "--domain", std::to_string(domain)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<process>(argv, out_path(log_name + ".log"));
+}
+
+// A model that ignores its inputs: W = 0, so it commands the output scaler's mean.
+ann::model constant_model(double rudder_rad, double rpm)
+{
+    ann::model m;
+    m.feature_set = "paper";
+    m.features = ann::feature_quantities(ann::feature_set::paper);
+    m.targets = ann::target_quantities();
+    m.network = ann::mlp({3, 2}, ann::activation::identity);
+    m.network.layers()[0].weights.setZero();
+    m.network.layers()[0].bias.setZero();
+    m.input_scaler.mean = Eigen::VectorXd::Zero(3);
+    m.input_scaler.scale = Eigen::VectorXd::Ones(3);
+    m.output_scaler.mean = Eigen::Vector2d(rudder_rad, rpm);
+    m.output_scaler.scale = Eigen::Vector2d(1.0, 1.0);
+    return m;
+}
+
+std::string write_file(const std::string& path, const std::string& text)
+{
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+    return path;
+}
+
+struct run_spec {
+    std::uint32_t run_id = 1;
+    double heading_deg = 0;
+    double u0 = 0; // initial surge (m/s)
+    harbour_msg_StepMode mode = harbour_msg_MODE_LOCKSTEP;
+    double time_limit_s = 400;
+    double step_timeout_s = 5.0;
+    std::string commander = "controller";
+};
+
+// The CLI's side of the protocol plus recorders of states, commands and events.
+class harness {
+public:
+    explicit harness(int domain)
+        : pp_(domain)
+        , t_goal_(pp_)
+        , t_control_(pp_)
+        , t_event_(pp_)
+        , t_state_(pp_)
+        , t_command_(pp_)
+        , t_update_(pp_)
+        , w_goal_(pp_, t_goal_, dds::qos::latched())
+        , w_control_(pp_, t_control_, dds::qos::latched())
+        , w_update_(pp_, t_update_, dds::qos::latched())
+        , r_event_(pp_, t_event_, dds::qos::events())
+        , r_state_(pp_, t_state_, dds::qos::state_stream())
+        , r_command_(pp_, t_command_, dds::qos::state_stream())
+        , c_event_(r_event_)
+        , c_state_(r_state_)
+        , c_command_(r_command_)
+        , ws_(pp_)
+    {
+        ws_.attach(c_event_, 1);
+        ws_.attach(c_state_, 2);
+        ws_.attach(c_command_, 3);
+    }
+
+    void start(const run_spec& r)
+    {
+        harbour_msg_DockingGoal g{};
+        dds::set_string(g.vessel_id, vessel);
+        g.run_id = r.run_id;
+        g.x = 75.0;
+        g.y = 35.0;
+        g.psi = 15.0 * deg;
+        g.tolerance = 0.05;
+        w_goal_.write(g);
+        harbour_msg_RunControl c{};
+        dds::set_string(c.vessel_id, vessel);
+        c.run_id = r.run_id;
+        c.action = harbour_msg_ACTION_START;
+        c.psi0 = r.heading_deg * deg;
+        c.u0 = r.u0;
+        c.condition = harbour_msg_CONDITION_CALM;
+        dds::set_string(c.waves.model, "calm");
+        c.seed = 1;
+        c.dt = 0.1;
+        c.substeps = 10;
+        c.mode = r.mode;
+        c.warp = 1.0;
+        c.time_limit_s = r.time_limit_s;
+        c.step_timeout_s = r.step_timeout_s;
+        dds::set_string(c.commander, r.commander);
+        w_control_.write(c);
+    }
+
+    void stop(std::uint32_t run_id)
+    {
+        harbour_msg_RunControl c{};
+        dds::set_string(c.vessel_id, vessel);
+        c.run_id = run_id;
+        c.action = harbour_msg_ACTION_STOP;
+        w_control_.write(c);
+    }
+
+    void publish_model(const std::string& model_id, std::uint32_t version, const std::string& text)
+    {
+        harbour_msg_ModelUpdate u{};
+        dds::set_string(u.vessel_id, vessel);
+        dds::set_string(u.model_id, model_id);
+        u.version = version;
+        std::string copy = text; // model_json is a non-const char*
+        u.model_json = copy.data();
+        w_update_.write(u);
+    }
+
+    // Plays the plant for one state, stamped `age` in the past (DDS source timestamp).
+    void fake_state(std::uint32_t run, long long step, std::chrono::nanoseconds age)
+    {
+        if (!w_state_) {
+            w_state_.emplace(pp_, t_state_, dds::qos::state_stream());
+        }
+        harbour_msg_ShipState s{};
+        dds::set_string(s.vessel_id, vessel);
+        s.run_id = run;
+        s.step = step;
+        s.t = 0.1 * static_cast<double>(step);
+        s.u = 2.0;
+        s.valid = harbour_msg_STATE_VALID_POSE | harbour_msg_STATE_VALID_VELOCITY;
+        dds::check(dds_write_ts(w_state_->handle(), &s, dds_time() - age.count()), "dds_write_ts");
+    }
+    bool wait_state_reader(std::chrono::nanoseconds timeout)
+    {
+        if (!w_state_) {
+            w_state_.emplace(pp_, t_state_, dds::qos::state_stream());
+        }
+        return w_state_->wait_for_readers(1, timeout);
+    }
+
+    template <class P> bool pump_until(P pred, std::chrono::milliseconds timeout)
+    {
+        const auto deadline = steady::now() + timeout;
+        for (;;) {
+            drain();
+            if (pred()) {
+                return true;
+            }
+            const auto now = steady::now();
+            if (now >= deadline) {
+                return false;
+            }
+            ws_.wait(std::min<std::chrono::nanoseconds>(deadline - now, 50ms));
+        }
+    }
+
+    std::optional<harbour_msg_RunEvent> terminal(std::uint32_t run) const
+    {
+        for (const auto& e : events_) {
+            if (e.run_id == run && e.kind != harbour_msg_EVENT_STARTED) {
+                return e;
+            }
+        }
+        return std::nullopt;
+    }
+    std::optional<harbour_msg_RunEvent> wait_terminal(
+        std::uint32_t run, std::chrono::milliseconds timeout)
+    {
+        pump_until([&] { return terminal(run).has_value(); }, timeout);
+        return terminal(run);
+    }
+
+    // Samples of one run by step (a repeated step would show up as a count > 1).
+    std::map<long long, std::vector<harbour_msg_ShipState>> states(std::uint32_t run) const
+    {
+        return by_step(states_, run);
+    }
+    std::map<long long, std::vector<harbour_msg_ShipCommand>> commands(std::uint32_t run) const
+    {
+        return by_step(commands_, run);
+    }
+    long long last_state_step(std::uint32_t run) const
+    {
+        long long k = -1;
+        for (const auto& s : states_) {
+            if (s.run_id == run) {
+                k = std::max<long long>(k, s.step);
+            }
+        }
+        return k;
+    }
+
+private:
+    template <class T>
+    static std::map<long long, std::vector<T>> by_step(const std::vector<T>& all, std::uint32_t run)
+    {
+        std::map<long long, std::vector<T>> out;
+        for (const auto& s : all) {
+            if (s.run_id == run) {
+                out[s.step].push_back(s);
+            }
+        }
+        return out;
+    }
+
+    void drain()
+    {
+        r_event_.take(events_);
+        r_state_.take(states_);
+        r_command_.take(commands_);
+    }
+
+    dds::participant pp_;
+    dds::topic<harbour_msg_DockingGoal> t_goal_;
+    dds::topic<harbour_msg_RunControl> t_control_;
+    dds::topic<harbour_msg_RunEvent> t_event_;
+    dds::topic<harbour_msg_ShipState> t_state_;
+    dds::topic<harbour_msg_ShipCommand> t_command_;
+    dds::topic<harbour_msg_ModelUpdate> t_update_;
+    dds::writer<harbour_msg_DockingGoal> w_goal_;
+    dds::writer<harbour_msg_RunControl> w_control_;
+    dds::writer<harbour_msg_ModelUpdate> w_update_;
+    std::optional<dds::writer<harbour_msg_ShipState>> w_state_;
+    dds::reader<harbour_msg_RunEvent> r_event_;
+    dds::reader<harbour_msg_ShipState> r_state_;
+    dds::reader<harbour_msg_ShipCommand> r_command_;
+    dds::read_condition c_event_, c_state_, c_command_;
+    dds::waitset ws_;
+    std::vector<harbour_msg_RunEvent> events_;
+    std::vector<harbour_msg_ShipState> states_;
+    std::vector<harbour_msg_ShipCommand> commands_;
+};
+
+// Waits until the logger has committed run `run_id` with an outcome.
+std::optional<harbour::logstore::run_info> wait_logged(
+    const std::string& db, std::int64_t run_id, std::chrono::milliseconds timeout)
+{
+    const auto deadline = steady::now() + timeout;
+    for (;;) {
+        try {
+            if (std::filesystem::exists(db)) {
+                harbour::logstore::reader r(db);
+                auto info = r.run(run_id);
+                if (info && info->outcome && !info->outcome->empty()) {
+                    return info;
+                }
+            }
+        } catch (const std::exception&) {
+            // The logger may be creating the schema; try again.
+        }
+        if (steady::now() >= deadline) {
+            return std::nullopt;
+        }
+        std::this_thread::sleep_for(50ms);
+    }
+}
+
+} // namespace
+
+// (a) Behaviour cloning end to end: the pilot flies a small calm campaign (5 headings), the
+// logger records it, the test trains a small network on the log, and the controller — another
+// process, given the model file — docks from 15°, a heading no training run started from.
+TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
+{
+    constexpr int domain = 70;
+    const std::string db = out_path("campaign.db");
+    std::filesystem::remove(db);
+    std::filesystem::remove(db + "-wal");
+    std::filesystem::remove(db + "-shm");
+    auto logger = start(HARBOUR_LOGGER_EXE, "logger", domain, {"--db", db});
+    // Step 0 waits for the commander, the logger and this harness.
+    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "3"});
+    auto pilot = start(HARBOUR_PILOT_EXE, "pilot", domain);
+    harness h(domain);
+
+    const std::vector<double> headings{-60, -30, 0, 30, 60};
+    const auto t0 = steady::now();
+    for (std::size_t i = 0; i < headings.size(); ++i) {
+        run_spec r;
+        r.run_id = static_cast<std::uint32_t>(i + 1);
+        r.heading_deg = headings[i];
+        r.commander = "pilot";
+        h.start(r);
+        const auto e = h.wait_terminal(r.run_id, 60s);
+        ASSERT_TRUE(e.has_value()) << "pilot run from " << headings[i] << "°: no end\n"
+                                   << plant->output();
+        ASSERT_EQ(e->kind, harbour_msg_EVENT_DOCKED) << dds::get_string(e->reason);
+        const auto logged = wait_logged(db, r.run_id, 20s);
+        ASSERT_TRUE(logged.has_value()) << logger->output();
+        EXPECT_EQ(*logged->outcome, "DOCKED");
+    }
+    const double campaign_s = std::chrono::duration<double>(steady::now() - t0).count();
+    pilot->signal(SIGTERM);
+    ASSERT_EQ(pilot->wait_exit(5s), 0) << pilot->output();
+
+    // Train on every logged pilot sample (the test is the closed loop, not a held-out MSE).
+    harbour::dataset::selection sel;
+    sel.condition = harbour::dataset::condition_filter::calm;
+    sel.commander = "pilot";
+    sel.only_docked = true;
+    const auto samples = harbour::dataset::load(db, sel, ann::feature_set::paper);
+    ASSERT_EQ(samples.runs.size(), headings.size());
+    ASSERT_GT(samples.x.cols(), 5000);
+    ann::split_data raw;
+    raw.x_train = samples.x;
+    raw.y_train = samples.y;
+    const auto prepared = ann::prepare(raw);
+    ann::train_options o;
+    o.epochs = 300;
+    o.seed = 1;
+    const ann::architecture arch{ann::activation::relu, 2, 12};
+    const auto t_train = steady::now();
+    const auto ev = ann::train_and_evaluate(prepared, arch, o);
+    const double train_s = std::chrono::duration<double>(steady::now() - t_train).count();
+    ASSERT_TRUE(ev.error.empty()) << ev.error;
+    ann::model m;
+    m.network = ev.result.network;
+    m.input_scaler = prepared.input_scaler;
+    m.output_scaler = prepared.output_scaler;
+    m.feature_set = "paper";
+    m.features = ann::feature_quantities(ann::feature_set::paper);
+    m.targets = ann::target_quantities();
+    m.metrics = {{"train_mse", ev.train_mse}};
+    m.provenance = {{"data", harbour::dataset::data_json(samples, sel)}, {"epochs", o.epochs}};
+    const std::string model_path = out_path("model.json");
+    ann::save_model(m, model_path);
+
+    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model_path});
+    run_spec r;
+    r.run_id = 10;
+    r.heading_deg = 15.0;
+    h.start(r);
+    const auto e = h.wait_terminal(r.run_id, 90s);
+    ASSERT_TRUE(e.has_value()) << controller->output() << plant->output();
+    std::printf("campaign of %zu runs %.1f s wall, %lld samples, training %s %d epochs %.2f s "
+                "(mse %.4f); ANN from 15°: %s at t %.1f s, x %.2f y %.2f psi %.2f°\n",
+        headings.size(), campaign_s, static_cast<long long>(samples.x.cols()),
+        ann::describe(arch).c_str(), o.epochs, train_s, ev.train_mse, dds::event_kind_name(e->kind),
+        e->t, e->x, e->y, e->psi / deg);
+    ASSERT_EQ(e->kind, harbour_msg_EVENT_DOCKED) << dds::get_string(e->reason) << "\n"
+                                                 << controller->output();
+    EXPECT_EQ(dds::get_string(e->origin), "controller");
+    // The berth box at 5 %, checked here from the event's state, not taken from the controller.
+    EXPECT_LE(std::abs(e->x - 75.0), 0.05 * 75.0);
+    EXPECT_LE(std::abs(e->y - 35.0), 0.05 * 35.0);
+    EXPECT_LE(std::abs(e->psi - 15.0 * deg), 0.05 * 15.0 * deg);
+    // Every step answered once, by the network (source ANN), the docked one with rpm 0.
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            return h.last_state_step(r.run_id) >= e->step + 1
+                && h.commands(r.run_id).size() >= static_cast<std::size_t>(e->step + 1);
+        },
+        5s));
+    const auto cmds = h.commands(r.run_id);
+    ASSERT_EQ(cmds.size(), static_cast<std::size_t>(e->step + 1));
+    for (const auto& [k, c] : cmds) {
+        ASSERT_EQ(c.size(), 1u) << "step " << k;
+        EXPECT_EQ(c[0].source, harbour_msg_COMMANDER_ANN);
+    }
+    EXPECT_EQ(cmds.rbegin()->second[0].rpm, 0.0);
+    const auto logged = wait_logged(db, r.run_id, 20s);
+    ASSERT_TRUE(logged.has_value());
+    EXPECT_EQ(*logged->outcome, "DOCKED");
+    EXPECT_EQ(logged->commander, "controller");
+    EXPECT_EQ(logged->gaps, 0);
+
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0) << controller->output();
+    EXPECT_NE(controller->output().find("controller summary: runs 1 (docked 1"), std::string::npos)
+        << controller->output();
+    plant->signal(SIGTERM);
+    logger->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+    EXPECT_EQ(logger->wait_exit(10s), 0) << logger->output();
+}
+
+// (b) A newer ModelUpdate mid-run is taken between two steps: every step answered exactly once,
+// the run goes on, and the commands switch from the old model's rpm to the new one's at one
+// step. A not-newer and a bad update change nothing.
+TEST(controller, hot_swap_mid_run_misses_no_step)
+{
+    constexpr int domain = 71;
+    const std::string a = write_file(out_path("a.json"), ann::to_text(constant_model(0.0, 400)));
+    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", a});
+    harness h(domain);
+    run_spec r;
+    r.time_limit_s = 100000; // ended by STOP
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= 100; }, 30s))
+        << plant->output() << controller->output();
+    h.publish_model("swap", 1, ann::to_text(constant_model(0.0, 333)));
+    ASSERT_TRUE(controller->wait_output("in force from boat1 run 1 step", 10s))
+        << controller->output();
+    const auto commands_333 = [&] {
+        for (const auto& [k, c] : h.commands(1)) {
+            if (c.front().rpm == 333.0) {
+                return true;
+            }
+        }
+        return false;
+    };
+    ASSERT_TRUE(h.pump_until(commands_333, 10s));
+    // Same model_id, same version: ignored. Then a newer one the state cannot feed: refused.
+    h.publish_model("swap", 1, ann::to_text(constant_model(0.0, 222)));
+    ASSERT_TRUE(controller->wait_output("ignored: v1 is already known", 10s))
+        << controller->output();
+    auto lidar = constant_model(0.0, 111);
+    lidar.feature_set = "lidar";
+    h.publish_model("swap", 2, ann::to_text(lidar));
+    ASSERT_TRUE(controller->wait_output("ModelUpdate 'swap' v2 rejected", 10s))
+        << controller->output();
+    const long long after_bad = h.last_state_step(1);
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= after_bad + 50; }, 30s));
+    h.stop(1);
+    const auto e = h.wait_terminal(1, 10s);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_STOPPED) << dds::get_string(e->reason);
+    ASSERT_TRUE(h.pump_until([&] { return h.commands(1).size() >= h.states(1).size() - 1; }, 5s));
+
+    const auto states = h.states(1);
+    const auto cmds = h.commands(1);
+    const long long last = states.rbegin()->first;
+    ASSERT_EQ(states.size(), static_cast<std::size_t>(last + 1)) << "a state step is missing";
+    long long switch_step = -1;
+    for (long long k = 0; k < last; ++k) {
+        const auto it = cmds.find(k);
+        ASSERT_NE(it, cmds.end()) << "no command for step " << k;
+        ASSERT_EQ(it->second.size(), 1u) << "step " << k << " answered twice";
+        const double rpm = it->second[0].rpm;
+        if (switch_step < 0) {
+            if (rpm == 333.0) {
+                switch_step = k;
+            } else {
+                ASSERT_EQ(rpm, 400.0) << "step " << k;
+            }
+        } else {
+            ASSERT_EQ(rpm, 333.0) << "step " << k << " (new model from step " << switch_step << ")";
+        }
+    }
+    std::printf("swap: ModelUpdate published after step 100, new model from step %lld of %lld, "
+                "every step answered once\n",
+        switch_step, last);
+    EXPECT_GT(switch_step, 100);
+    EXPECT_LT(switch_step, after_bad);
+    EXPECT_NE(
+        controller->output().find("step " + std::to_string(switch_step) + " "), std::string::npos)
+        << controller->output();
+
+    controller->signal(SIGINT);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    const std::string out = controller->output();
+    EXPECT_NE(out.find("model swaps 1"), std::string::npos) << out;
+    EXPECT_NE(out.find("not newer 1, accepted 1, rejected 1"), std::string::npos) << out;
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+}
+
+// (c) Real time: the plant notices a killed controller through liveliness and goes to rpm 0
+// within 0.5 s (its step timeout is 30 s, so staleness alone could not be this quick).
+TEST(controller, killed_controller_in_real_time_puts_the_plant_at_rpm_0)
+{
+    constexpr int domain = 72;
+    const std::string model = write_file(out_path("m.json"), ann::to_text(constant_model(0, 600)));
+    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model});
+    harness h(domain);
+    run_spec r;
+    r.mode = harbour_msg_MODE_REALTIME;
+    r.u0 = 3.0; // under way, so that losing thrust shows in the speed
+    r.step_timeout_s = 30;
+    r.time_limit_s = 60;
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= 30; }, 20s)) << plant->output();
+    ASSERT_TRUE(plant->wait_output("commands from 'controller' in force", 1s)) << plant->output();
+    controller->signal(SIGKILL);
+    const auto killed = steady::now();
+    const auto said = plant->wait_output("lost (liveliness): rpm 0", 3s);
+    ASSERT_TRUE(said.has_value()) << plant->output();
+    const double after_s = std::chrono::duration<double>(*said - killed).count();
+    std::printf("plant at rpm 0 %.3f s after the controller was killed\n", after_s);
+    EXPECT_LT(after_s, 0.5);
+    // And the boat does slow down: the surge speed 5 s later is clearly lower.
+    const long long k_kill = h.last_state_step(1);
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= k_kill + 50; }, 10s));
+    const auto states = h.states(1);
+    const double u_kill = states.at(k_kill).front().u;
+    const double u_later = states.at(k_kill + 50).front().u;
+    EXPECT_GT(u_kill, 2.0);
+    EXPECT_LT(u_later, 0.9 * u_kill) << "u " << u_kill << " → " << u_later;
+    h.stop(1);
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+}
+
+// (c') A ShipState that is already old when it arrives (real time) gets rpm 0, rudder held; a
+// fresh one is steered again. The test plays the plant, stamping its states in the past.
+TEST(controller, stale_state_in_real_time_gets_rpm_0)
+{
+    constexpr int domain = 73;
+    const std::string model
+        = write_file(out_path("m.json"), ann::to_text(constant_model(0.1, 500)));
+    auto controller = start(
+        HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model, "--stale-after", "0.5"});
+    harness h(domain);
+    ASSERT_TRUE(h.wait_state_reader(10s));
+    run_spec r;
+    r.mode = harbour_msg_MODE_REALTIME;
+    h.start(r);
+    std::this_thread::sleep_for(500ms); // RunControl and goal are latched: let them land first
+    h.fake_state(1, 0, 0ms);
+    ASSERT_TRUE(h.pump_until([&] { return h.commands(1).count(0) != 0; }, 10s))
+        << controller->output();
+    h.fake_state(1, 1, 2s);
+    ASSERT_TRUE(h.pump_until([&] { return h.commands(1).count(1) != 0; }, 10s));
+    h.fake_state(1, 2, 0ms);
+    ASSERT_TRUE(h.pump_until([&] { return h.commands(1).count(2) != 0; }, 10s));
+    const auto c = h.commands(1);
+    EXPECT_EQ(c.at(0).front().rpm, 500.0);
+    EXPECT_EQ(c.at(1).front().rpm, 0.0);
+    EXPECT_EQ(c.at(1).front().rudder, 0.1); // held
+    EXPECT_EQ(c.at(2).front().rpm, 500.0);
+    EXPECT_TRUE(controller->wait_output("old (> 0.50 s): rpm 0", 2s)) << controller->output();
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    EXPECT_NE(controller->output().find("stale states 1"), std::string::npos);
+}
+
+// A network whose output overflows: FAULT from the controller, that step answered with rpm 0,
+// and the plant ends the run.
+TEST(controller, non_finite_output_faults_with_rpm_0)
+{
+    constexpr int domain = 74;
+    auto m = constant_model(0.0, 400);
+    m.input_scaler.scale(0) = 1e-300; // x standardised to ~1e300·x, …
+    m.network.layers()[0].weights(1, 0) = 1e300; // … times 1e300: inf once x ≠ 0
+    const std::string model = write_file(out_path("m.json"), ann::to_text(m));
+    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model});
+    harness h(domain);
+    h.start(run_spec{});
+    const auto e = h.wait_terminal(1, 20s);
+    ASSERT_TRUE(e.has_value()) << controller->output();
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_FAULT);
+    EXPECT_EQ(dds::get_string(e->origin), "controller");
+    EXPECT_NE(std::string(dds::get_string(e->reason)).find("not finite"), std::string::npos)
+        << dds::get_string(e->reason);
+    EXPECT_GE(e->step, 1);
+    ASSERT_TRUE(h.pump_until([&] { return h.commands(1).count(e->step) != 0; }, 5s));
+    const auto cmds = h.commands(1);
+    EXPECT_EQ(cmds.at(0).front().rpm, 400.0);
+    EXPECT_EQ(cmds.at(e->step).front().rpm, 0.0);
+    EXPECT_EQ(cmds.rbegin()->first, e->step);
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    EXPECT_NE(controller->output().find("non-finite outputs 1"), std::string::npos);
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+}
+
+// (d) Bad inputs at start: one line naming the problem, exit 2, before touching DDS.
+TEST(controller, bad_model_or_flag_exits_2_with_one_clear_line)
+{
+    constexpr int domain = 75;
+    const std::string good = ann::to_text(constant_model(0, 400));
+    auto lidar = constant_model(0, 400);
+    lidar.feature_set = "lidar";
+    auto renamed = constant_model(0, 400);
+    renamed.features[2] = {"heading", "deg"};
+    struct bad_case {
+        std::vector<std::string> args;
+        std::string expect;
+    };
+    const std::vector<bad_case> cases{
+        {{"--model", out_path("missing.json")}, "cannot read model file"},
+        {{"--model", write_file(out_path("truncated.json"), good.substr(0, good.size() / 2))},
+            "truncated or corrupt JSON"},
+        {{"--model", write_file(out_path("garbage.json"), "\x01\x02 not json")}, "corrupt"},
+        {{"--model", write_file(out_path("lidar.json"), ann::to_text(lidar))},
+            "the state cannot supply this model's inputs: unknown feature set 'lidar'"},
+        {{"--model", write_file(out_path("renamed.json"), ann::to_text(renamed))}, "heading [deg]"},
+        {{"--stale-after", "-1"}, "--stale-after"},
+        {{"--name", ""}, "--name"},
+        {{"--frobnicate"}, "frobnicate"},
+        {{"--config", out_path("no-ship.toml")}, "no-ship.toml"},
+    };
+    for (const auto& c : cases) {
+        auto p = start(HARBOUR_CONTROLLER_EXE, "bad", domain, c.args);
+        const auto status = p->wait_exit(10s);
+        const std::string out = p->output();
+        ASSERT_TRUE(status.has_value()) << c.args.back();
+        EXPECT_EQ(*status, 2) << c.args.back() << ": " << out;
+        EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+        EXPECT_EQ(out.rfind("harbour-controller: ", 0), 0u) << out;
+        EXPECT_NE(out.find(c.expect), std::string::npos) << out;
+        if (c.args.front() == "--model") {
+            EXPECT_NE(out.find(c.args[1]), std::string::npos) << "the file is not named: " << out;
+        }
+    }
+}
