@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <numbers>
 #include <optional>
 
@@ -131,8 +132,9 @@ std::shared_ptr<const controller_model> prepare(
 
 std::shared_ptr<const controller_model> load_file(const std::string& path)
 {
-    // load_model's messages already start with the path.
-    return prepare(ann::load_model(path), path, 0, path);
+    // load_model's messages already start with the path; logs name the model by its file name.
+    return prepare(
+        ann::load_model(path), std::filesystem::path(path).filename().string(), 0, path);
 }
 
 std::shared_ptr<const controller_model> parse_update(

@@ -26,7 +26,7 @@ struct controller_model {
     std::size_t rpm_index = 1; // which is the propeller revolution
     double rudder_to_rad = 1.0; // multiply the rudder output by this to get rad
     double rpm_to_rpm = 1.0; // multiply the rpm output by this to get rev/min
-    // Identification for logs and for "only newer" decisions: a file model is (path, 0), a
+    // Identification for logs and for "only newer" decisions: a file model is (file name, 0), a
     // ModelUpdate is (model_id, version).
     std::string id;
     std::uint32_t version = 0;
@@ -45,7 +45,7 @@ dynamics::command predict_command(
 std::shared_ptr<const controller_model> prepare(
     ann::model m, std::string id, std::uint32_t version, std::string origin);
 
-// Reads and prepares a model file (id = path, version 0). Throws common::input_error for a file
+// Reads and prepares a model file (id = its file name, version 0). Throws common::input_error for a file
 // that is missing, unreadable, corrupt or unsupported; the message names the file.
 std::shared_ptr<const controller_model> load_file(const std::string& path);
 
