@@ -9,3 +9,11 @@ target_compile_definitions(wave_provider_test PRIVATE
   HARBOUR_PILOT_EXE="$<TARGET_FILE:harbour-pilot>"
   HARBOUR_WAVE_EXE="$<TARGET_FILE:harbour-wave>"
   HARBOUR_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# The CLI's waves commands (wave-table, speed-cut, campaign --conditions waves, export), domain 56.
+harbour_add_test(wave_cli_test SOURCES wave_cli_test.cpp DEPS harbour::waves
+  LABELS integration waves ENVIRONMENT CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG} TIMEOUT 300)
+add_dependencies(wave_cli_test harbour harbour-plant harbour-pilot harbour-wave harbour-logger)
+target_compile_definitions(wave_cli_test PRIVATE
+  HARBOUR_CLI_EXE="$<TARGET_FILE:harbour>"
+  HARBOUR_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

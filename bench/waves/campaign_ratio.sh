@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Waves campaign against calm campaign wall time (issue 4 bar: waves ≤ 2× calm), interleaved so
+# machine load hits both alike.
+#
+#   bench/waves/campaign_ratio.sh [BUILD_DIR] [ROUNDS]
+#
+# Per round: `harbour campaign --conditions calm` then `--conditions waves` (13 headings of the
+# paper's Table 3, lockstep, logger + plant + pilot [+ harbour-wave] as processes, domain 105),
+# each into a fresh log. Reports per campaign the runs' wall time (discovery excluded) and the
+# steps integrated (from the table), then the medians: the campaign ratio and the per-step ratio
+# (the waves runs are longer in sim time: the drift slows the boat, so they have more steps).
+set -euo pipefail
+
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=${1:-$root/build/release}
+rounds=${2:-5}
+bin=$build/bin
+for exe in harbour harbour-plant harbour-pilot harbour-logger harbour-wave; do
+  [[ -x $bin/$exe ]] || { echo "campaign_ratio: $bin/$exe missing (build it first)" >&2; exit 2; }
+done
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
+
+run() { # condition round → "wall_s steps"
+  local out=$tmp/$1-$2.txt
+  if ! "$bin/harbour" campaign --db "$tmp/$1-$2.db" --conditions "$1" --domain 105 --quiet >"$out" 2>&1; then
+    echo "campaign_ratio: $1 campaign failed:" >&2; cat "$out" >&2; exit 1
+  fi
+  local wall steps
+  wall=$(sed -n 's/.*runs \([0-9.]*\) s wall.*/\1/p' "$out")
+  steps=$(awk '$4 == "DOCKED" {s += $9} END {print s}' "$out")
+  echo "$wall $steps"
+}
+
+: >"$tmp/calm"; : >"$tmp/waves"
+for ((i = 1; i <= rounds; i++)); do
+  for c in calm waves; do
+    read -r wall steps < <(run "$c" "$i")
+    echo "$wall $steps" >>"$tmp/$c"
+    printf 'round %d %-5s: runs %6.2f s wall, %6d steps, %6.1f us/step\n' "$i" "$c" "$wall" "$steps" \
+      "$(awk -v w="$wall" -v s="$steps" 'BEGIN {print 1e6 * w / s}')"
+  done
+done
+cw=$(awk '{print $1}' "$tmp/calm" | median); ww=$(awk '{print $1}' "$tmp/waves" | median)
+cs=$(awk '{print 1e6 * $1 / $2}' "$tmp/calm" | median); ws=$(awk '{print 1e6 * $1 / $2}' "$tmp/waves" | median)
+printf 'median: calm %.2f s (%.1f us/step), waves %.2f s (%.1f us/step); campaign ratio %.2f, per-step ratio %.2f (load %s)\n' \
+  "$cw" "$cs" "$ww" "$ws" "$(awk -v a="$ww" -v b="$cw" 'BEGIN {print a / b}')" \
+  "$(awk -v a="$ws" -v b="$cs" 'BEGIN {print a / b}')" "$(cut -d' ' -f1-3 /proc/loadavg)"
