@@ -99,17 +99,31 @@ struct process::impl {
     std::optional<exit_info> status;
     line_sink sink;
     int out_fd = -1, err_fd = -1;
+    int wake_rd = -1, wake_wr = -1; // wakes the reader at once when the child is reaped
     std::atomic<bool> reaped{false};
     std::thread reader;
 
     void read_output();
     bool reap(int flags);
+    // Once the child is reaped: wakes the reader, which drains what the pipes still hold, and
+    // joins it, so every line of the child has reached the sink when wait()/stop() return.
+    void finish_output()
+    {
+        reaped = true;
+        if (wake_wr >= 0) {
+            const char byte = 1;
+            [[maybe_unused]] ssize_t w = ::write(wake_wr, &byte, 1);
+        }
+        if (reader.joinable() && reader.get_id() != std::this_thread::get_id()) {
+            reader.join();
+        }
+    }
 };
 
 void process::impl::read_output()
 {
     std::string pending[2];
-    int fds[2] = {out_fd, err_fd};
+    int fds[3] = {out_fd, err_fd, wake_rd};
     auto emit = [this](int which, const std::string& line) {
         if (!sink) {
             return;
@@ -123,10 +137,10 @@ void process::impl::read_output()
     };
     char buf[4096];
     while (fds[0] >= 0 || fds[1] >= 0) {
-        pollfd p[2];
+        pollfd p[3];
         nfds_t n = 0;
-        int which[2];
-        for (int i = 0; i < 2; ++i) {
+        int which[3];
+        for (int i = 0; i < 3; ++i) {
             if (fds[i] >= 0) {
                 p[n] = pollfd{fds[i], POLLIN, 0};
                 which[n++] = i;
@@ -135,7 +149,7 @@ void process::impl::read_output()
         // Once the child is reaped, only drain what is already there: a grandchild that keeps
         // the pipe open must not keep us (and the destructor) waiting.
         const bool draining = reaped.load();
-        const int rc = ::poll(p, n, draining ? 0 : 100);
+        const int rc = ::poll(p, n, draining ? 0 : 1000);
         if (rc < 0 && errno == EINTR) {
             continue;
         }
@@ -150,6 +164,10 @@ void process::impl::read_output()
                 continue;
             }
             const int i = which[k];
+            if (i == 2) {
+                fds[2] = -1; // woken: the child is reaped; drain the pipes and stop
+                continue;
+            }
             const ssize_t got = ::read(fds[i], buf, sizeof buf);
             if (got <= 0) {
                 if (got < 0 && errno == EINTR) {
@@ -184,7 +202,7 @@ bool process::impl::reap(int flags)
         const pid_t r = ::waitpid(pid, &st, flags);
         if (r == pid) {
             status = decode(st);
-            reaped = true;
+            finish_output();
             return true;
         }
         if (r < 0 && errno == EINTR) {
@@ -193,7 +211,7 @@ bool process::impl::reap(int flags)
         if (r < 0) {
             // ECHILD: someone else reaped it (SIGCHLD set to SIG_IGN?); treat as gone.
             status = exit_info{};
-            reaped = true;
+            finish_output();
             return true;
         }
         return false; // WNOHANG and still running
@@ -287,6 +305,9 @@ process::process(const process_spec& spec, line_sink sink)
     }
     impl_->out_fd = std::exchange(out.fd[0], -1);
     impl_->err_fd = std::exchange(err.fd[0], -1);
+    pipe_pair wake;
+    impl_->wake_rd = std::exchange(wake.fd[0], -1);
+    impl_->wake_wr = std::exchange(wake.fd[1], -1);
     impl_->reader = std::thread([p = impl_.get()] { p->read_output(); });
 }
 
@@ -305,6 +326,8 @@ process::~process()
     }
     close_fd(impl_->out_fd);
     close_fd(impl_->err_fd);
+    close_fd(impl_->wake_rd);
+    close_fd(impl_->wake_wr);
 }
 
 process::process(process&&) noexcept = default;

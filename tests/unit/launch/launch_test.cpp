@@ -62,6 +62,17 @@ TEST(process, output_lines_are_prefixed_by_stream_and_the_exit_status_is_kept)
     EXPECT_NE(std::find(c.lines.begin(), c.lines.end(), "talker|out|tail"), c.lines.end());
 }
 
+TEST(process, every_line_is_in_the_sink_when_wait_returns)
+{
+    captured c;
+    hl::process p(
+        sh("burst", "i=0; while [ $i -lt 500 ]; do echo line$i; i=$((i+1)); done"), c.sink());
+    ASSERT_TRUE(p.wait().success());
+    std::lock_guard lock(c.m); // still in scope: no destructor has joined anything yet
+    ASSERT_EQ(c.lines.size(), 500u);
+    EXPECT_EQ(c.lines.back(), "burst|out|line499");
+}
+
 TEST(process, environment_additions_reach_the_child_and_override)
 {
     ::setenv("HARBOUR_LAUNCH_TEST_A", "parent", 1);

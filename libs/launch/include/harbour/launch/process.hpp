@@ -8,7 +8,10 @@
 // gets PR_SET_PDEATHSIG(SIGTERM), so even a parent killed with SIGKILL takes its children along.
 //
 // Thread-safety: a process object is used from one thread; its output thread only reads the
-// child's pipes and calls the sink (serialised by a mutex shared by every process).
+// child's pipes and calls the sink (serialised by a mutex shared by every process). Once a call
+// (running(), wait(), stop(), ...) finds the child reaped, it also joins the output thread, so
+// every line the child wrote has reached the sink: a sink must therefore never wait for the
+// thread that owns the process.
 
 #include <chrono>
 #include <functional>
