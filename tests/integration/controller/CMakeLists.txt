@@ -1,5 +1,5 @@
 # harbour-controller with the real plant, pilot and logger as processes on loopback, domains
-# 70–75 (one per case): behaviour cloning from a logged campaign docks an unseen heading, hot swap
+# 70–76 (one per case): behaviour cloning from a logged campaign docks an unseen heading, hot swap
 # by ModelUpdate without a missed step, rpm 0 on a killed controller and on a stale state,
 # FAULT + rpm 0 on a non-finite output, bad models refused with exit 2. Children always reaped.
 harbour_add_test(controller_test SOURCES controller_test.cpp

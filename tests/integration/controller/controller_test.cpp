@@ -1,5 +1,5 @@
 // harbour-controller among real processes (harbour-plant, harbour-pilot, harbour-logger) on
-// loopback, one DDS domain per case (70–75); a test-side participant plays the CLI (DockingGoal,
+// loopback, one DDS domain per case (70–76); a test-side participant plays the CLI (DockingGoal,
 // RunControl, ModelUpdate) and records what the processes publish.
 
 #include "harbour/ann/features.hpp"
@@ -64,6 +64,24 @@ ann::model constant_model(double rudder_rad, double rpm)
     m.input_scaler.scale = Eigen::VectorXd::Ones(3);
     m.output_scaler.mean = Eigen::Vector2d(rudder_rad, rpm);
     m.output_scaler.scale = Eigen::Vector2d(1.0, 1.0);
+    return m;
+}
+
+// The same commands from a network with `layers` hidden ReLU layers of `width` units, all
+// weights zero: a model file of some size, to parse while a run goes on.
+ann::model big_constant_model(double rudder_rad, double rpm, int layers, int width)
+{
+    ann::model m = constant_model(rudder_rad, rpm);
+    std::vector<int> sizes{3};
+    for (int i = 0; i < layers; ++i) {
+        sizes.push_back(width);
+    }
+    sizes.push_back(2);
+    m.network = ann::mlp(sizes, ann::activation::relu);
+    for (auto& l : m.network.layers()) {
+        l.weights.setZero();
+        l.bias.setZero();
+    }
     return m;
 }
 
@@ -370,47 +388,52 @@ TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
     ann::save_model(m, model_path);
 
     auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model_path});
-    run_spec r;
-    r.run_id = 10;
-    r.heading_deg = 15.0;
-    h.start(r);
-    const auto e = h.wait_terminal(r.run_id, 90s);
-    ASSERT_TRUE(e.has_value()) << controller->output() << plant->output();
-    std::printf("campaign of %zu runs %.1f s wall, %lld samples, training %s %d epochs %.2f s "
-                "(mse %.4f); ANN from 15°: %s at t %.1f s, x %.2f y %.2f psi %.2f°\n",
+    std::printf("campaign of %zu runs %.1f s wall, %lld samples; training %s, %d epochs: %.2f s "
+                "(mse %.4f)\n",
         headings.size(), campaign_s, static_cast<long long>(samples.x.cols()),
-        ann::describe(arch).c_str(), o.epochs, train_s, ev.train_mse, dds::event_kind_name(e->kind),
-        e->t, e->x, e->y, e->psi / deg);
-    ASSERT_EQ(e->kind, harbour_msg_EVENT_DOCKED) << dds::get_string(e->reason) << "\n"
-                                                 << controller->output();
-    EXPECT_EQ(dds::get_string(e->origin), "controller");
-    // The berth box at 5 %, checked here from the event's state, not taken from the controller.
-    EXPECT_LE(std::abs(e->x - 75.0), 0.05 * 75.0);
-    EXPECT_LE(std::abs(e->y - 35.0), 0.05 * 35.0);
-    EXPECT_LE(std::abs(e->psi - 15.0 * deg), 0.05 * 15.0 * deg);
-    // Every step answered once, by the network (source ANN), the docked one with rpm 0.
-    ASSERT_TRUE(h.pump_until(
-        [&] {
-            return h.last_state_step(r.run_id) >= e->step + 1
-                && h.commands(r.run_id).size() >= static_cast<std::size_t>(e->step + 1);
-        },
-        5s));
-    const auto cmds = h.commands(r.run_id);
-    ASSERT_EQ(cmds.size(), static_cast<std::size_t>(e->step + 1));
-    for (const auto& [k, c] : cmds) {
-        ASSERT_EQ(c.size(), 1u) << "step " << k;
-        EXPECT_EQ(c[0].source, harbour_msg_COMMANDER_ANN);
+        ann::describe(arch).c_str(), o.epochs, train_s, ev.train_mse);
+    // Headings between and beside the training ones; none was flown by the pilot.
+    const std::vector<double> unseen{15.0, -45.0};
+    for (std::size_t i = 0; i < unseen.size(); ++i) {
+        run_spec r;
+        r.run_id = static_cast<std::uint32_t>(10 + i);
+        r.heading_deg = unseen[i];
+        h.start(r);
+        const auto e = h.wait_terminal(r.run_id, 90s);
+        ASSERT_TRUE(e.has_value()) << controller->output() << plant->output();
+        std::printf("ANN from %.0f°: %s at t %.1f s, x %.2f m, y %.2f m, psi %.2f°\n", unseen[i],
+            dds::event_kind_name(e->kind), e->t, e->x, e->y, e->psi / deg);
+        ASSERT_EQ(e->kind, harbour_msg_EVENT_DOCKED) << dds::get_string(e->reason) << "\n"
+                                                     << controller->output();
+        EXPECT_EQ(dds::get_string(e->origin), "controller");
+        // The berth box at 5 %, checked here from the event's state.
+        EXPECT_LE(std::abs(e->x - 75.0), 0.05 * 75.0);
+        EXPECT_LE(std::abs(e->y - 35.0), 0.05 * 35.0);
+        EXPECT_LE(std::abs(e->psi - 15.0 * deg), 0.05 * 15.0 * deg);
+        // Every step answered once, by the network (source ANN), the docked one with rpm 0.
+        ASSERT_TRUE(h.pump_until(
+            [&] {
+                return h.last_state_step(r.run_id) >= e->step + 1
+                    && h.commands(r.run_id).size() >= static_cast<std::size_t>(e->step + 1);
+            },
+            5s));
+        const auto cmds = h.commands(r.run_id);
+        ASSERT_EQ(cmds.size(), static_cast<std::size_t>(e->step + 1));
+        for (const auto& [k, c] : cmds) {
+            ASSERT_EQ(c.size(), 1u) << "step " << k;
+            EXPECT_EQ(c[0].source, harbour_msg_COMMANDER_ANN);
+        }
+        EXPECT_EQ(cmds.rbegin()->second[0].rpm, 0.0);
+        const auto logged = wait_logged(db, r.run_id, 20s);
+        ASSERT_TRUE(logged.has_value());
+        EXPECT_EQ(*logged->outcome, "DOCKED");
+        EXPECT_EQ(logged->commander, "controller");
+        EXPECT_EQ(logged->gaps, 0);
     }
-    EXPECT_EQ(cmds.rbegin()->second[0].rpm, 0.0);
-    const auto logged = wait_logged(db, r.run_id, 20s);
-    ASSERT_TRUE(logged.has_value());
-    EXPECT_EQ(*logged->outcome, "DOCKED");
-    EXPECT_EQ(logged->commander, "controller");
-    EXPECT_EQ(logged->gaps, 0);
 
     controller->signal(SIGTERM);
     EXPECT_EQ(controller->wait_exit(5s), 0) << controller->output();
-    EXPECT_NE(controller->output().find("controller summary: runs 1 (docked 1"), std::string::npos)
+    EXPECT_NE(controller->output().find("controller summary: runs 2 (docked 2"), std::string::npos)
         << controller->output();
     plant->signal(SIGTERM);
     logger->signal(SIGTERM);
@@ -433,7 +456,8 @@ TEST(controller, hot_swap_mid_run_misses_no_step)
     h.start(r);
     ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= 100; }, 30s))
         << plant->output() << controller->output();
-    h.publish_model("swap", 1, ann::to_text(constant_model(0.0, 333)));
+    const std::string big = ann::to_text(big_constant_model(0.0, 333, 4, 200));
+    h.publish_model("swap", 1, big);
     ASSERT_TRUE(controller->wait_output("in force from boat1 run 1 step", 10s))
         << controller->output();
     const auto commands_333 = [&] {
@@ -454,6 +478,7 @@ TEST(controller, hot_swap_mid_run_misses_no_step)
     h.publish_model("swap", 2, ann::to_text(lidar));
     ASSERT_TRUE(controller->wait_output("ModelUpdate 'swap' v2 rejected", 10s))
         << controller->output();
+    h.pump_until([] { return false; }, 20ms); // what arrived meanwhile
     const long long after_bad = h.last_state_step(1);
     ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= after_bad + 50; }, 30s));
     h.stop(1);
@@ -482,9 +507,9 @@ TEST(controller, hot_swap_mid_run_misses_no_step)
             ASSERT_EQ(rpm, 333.0) << "step " << k << " (new model from step " << switch_step << ")";
         }
     }
-    std::printf("swap: ModelUpdate published after step 100, new model from step %lld of %lld, "
-                "every step answered once\n",
-        switch_step, last);
+    std::printf("swap: ModelUpdate of %zu bytes published after step 100, new model from step %lld "
+                "of %lld, every step answered once\n",
+        big.size(), switch_step, last);
     EXPECT_GT(switch_step, 100);
     EXPECT_LT(switch_step, after_bad);
     EXPECT_NE(
@@ -496,6 +521,44 @@ TEST(controller, hot_swap_mid_run_misses_no_step)
     const std::string out = controller->output();
     EXPECT_NE(out.find("model swaps 1"), std::string::npos) << out;
     EXPECT_NE(out.find("not newer 1, accepted 1, rejected 1"), std::string::npos) << out;
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+    // For the record (not asserted: a loaded 2-core machine can stretch any single step).
+    for (const auto* needle : {"parsed and checked in", "lockstep wait"}) {
+        const std::string o = std::string(needle)[0] == 'p' ? out : plant->output();
+        const auto at = o.find(needle);
+        if (at != std::string::npos) {
+            std::printf("  ...%s\n", o.substr(at, o.find_first_of(";)", at) - at).c_str());
+        }
+    }
+}
+
+// A controller started without --model takes the ModelUpdate published before it started
+// (TRANSIENT_LOCAL) and steers with it from the first step.
+TEST(controller, late_joiner_takes_the_latched_model_update)
+{
+    constexpr int domain = 76;
+    harness h(domain);
+    h.publish_model("latched", 4, ann::to_text(constant_model(-0.05, 350)));
+    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain);
+    ASSERT_TRUE(controller->wait_output("ModelUpdate 'latched' v4 accepted", 10s))
+        << controller->output();
+    run_spec r;
+    r.time_limit_s = 5;
+    h.start(r);
+    const auto e = h.wait_terminal(1, 20s);
+    ASSERT_TRUE(e.has_value()) << plant->output();
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_TIMEOUT) << dds::get_string(e->reason);
+    ASSERT_TRUE(h.pump_until([&] { return h.commands(1).size() >= 50; }, 5s));
+    for (const auto& [k, c] : h.commands(1)) {
+        ASSERT_EQ(c.front().rpm, 350.0) << "step " << k;
+        ASSERT_EQ(c.front().rudder, -0.05) << "step " << k;
+    }
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    EXPECT_NE(controller->output().find("before any model 0"), std::string::npos)
+        << controller->output();
     plant->signal(SIGTERM);
     EXPECT_EQ(plant->wait_exit(5s), 0);
 }
