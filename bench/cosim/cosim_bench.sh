@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Lockstep co-simulation rate against the DDS round-trip limit, in one go (issue 3, bench).
 #
-#   bench/cosim/cosim_bench.sh [BUILD_DIR] [ROUNDS]
+#   bench/cosim/cosim_bench.sh [BUILD_DIR] [ROUNDS] [REPEAT]
 #
 # Per round, on the loopback Cyclone config (deploy/dds/cyclonedds-loopback.xml):
 #   1. ddsperf ping/pong (domain 100) for 5 s: round trips per second, in ddsperf's default
@@ -9,14 +9,18 @@
 #      default) and, for information, in waitset mode;
 #   2. harbour-logger + harbour-plant + harbour-pilot (domain 101) and the bench driver
 #      harbour-bench-cosim running the 13-heading calm campaign: lockstep steps per second and
-#      the campaign's wall time (runs only, and with process start and stop).
-# Rounds are interleaved so machine load hits both alike; the medians and their ratio are
-# printed. Every child is killed and reaped on exit, whatever happens.
+#      the campaign's wall time (runs only, and with process start and stop);
+#   3. `harbour campaign --conditions calm --headings -90:90:15` (it starts its own logger, plant
+#      and pilot): the wall time a user sees.
+# Rounds are interleaved so machine load hits both alike; printed are the medians, and the median
+# of the per-round ratios (lockstep steps/s over ddsperf round trips/s of the same round).
+# Every child is killed and reaped on exit, whatever happens.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$root/build/release}
 rounds=${2:-3}
+repeat=${3:-3} # campaigns per lockstep measurement (longer = less sensitive to load bursts)
 bin=$build/bin
 for exe in harbour-plant harbour-pilot harbour-bench-cosim; do
   [[ -x $bin/$exe ]] || { echo "cosim_bench: $bin/$exe missing (build it first)" >&2; exit 2; }
@@ -24,6 +28,8 @@ done
 command -v ddsperf >/dev/null || { echo "cosim_bench: ddsperf missing (cyclonedds-tools)" >&2; exit 2; }
 have_logger=0
 [[ -x $bin/harbour-logger ]] && have_logger=1
+have_cli=0
+[[ -x $bin/harbour && $have_logger == 1 ]] && "$bin/harbour" campaign --help >/dev/null 2>&1 && have_cli=1
 
 export CYCLONEDDS_URI=file://$root/deploy/dds/cyclonedds-loopback.xml
 tmp=$(mktemp -d)
@@ -61,27 +67,49 @@ cosim_run() {
   "$bin/harbour-pilot" --domain 101 --log-level warn >"$tmp/pilot.log" 2>&1 &
   procs+=($!)
   pids+=("${procs[@]}")
-  "$bin/harbour-bench-cosim" --domain 101 --readers $readers --quiet >"$tmp/cosim.txt"
+  "$bin/harbour-bench-cosim" --domain 101 --readers $readers --repeat "$repeat" --quiet >"$tmp/cosim.txt"
   kill -TERM "${procs[@]}"
   for p in "${procs[@]}"; do wait "$p"; done
   t1=$(date +%s.%N)
-  # cosim: runs 13 docked 13 steps N wall W s steps/s R
-  awk -v all="$(echo "$t1 - $t0" | bc)" '/^cosim:/ {print $12, $9, all, $5}' "$tmp/cosim.txt"
+  # cosim: runs 13R docked D steps N wall W s steps/s R — per 13-run campaign: W/repeat
+  awk -v all="$(echo "$t1 - $t0" | bc)" -v r="$repeat" \
+    '/^cosim:/ {print $12, $9 / r, all - $9 + $9 / r, $5 / r}' "$tmp/cosim.txt"
+}
+
+# The user's command: `harbour campaign` starts logger, plant and pilot itself (own domain).
+cli_campaign() {
+  local t0 t1
+  rm -f "$tmp"/cli.db*
+  t0=$(date +%s.%N)
+  if "$bin/harbour" campaign --conditions calm --headings -90:90:15 --db "$tmp/cli.db" --domain 102 \
+      >"$tmp/cli.txt" 2>&1; then
+    t1=$(date +%s.%N)
+    echo "$t1 - $t0" | bc
+  else
+    cp "$tmp/cli.txt" "$build/cosim_bench_campaign_failure.txt"
+    echo "cosim_bench: harbour campaign failed (output in $build/cosim_bench_campaign_failure.txt):" >&2
+    tail -3 "$tmp/cli.txt" >&2
+    echo 0
+  fi
 }
 
 echo "cosim_bench: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), logger $([[ $have_logger == 1 ]] && echo yes || echo no), $rounds rounds"
-for f in rt rtw steps wall all; do : >"$tmp/$f"; done
+for f in rt rtw steps wall all cli ratio; do : >"$tmp/$f"; done
 for ((i = 1; i <= rounds; i++)); do
   rt=$(ddsperf_rate listener)
   rtw=$(ddsperf_rate waitset)
   read -r sps wall all docked < <(cosim_run)
-  printf 'round %d: ddsperf %6d round trips/s (waitset mode %6d) | lockstep %6.0f steps/s, campaign %.2f s (%.2f s with process start/stop), %s/13 docked\n' \
-    "$i" "$rt" "$rtw" "$sps" "$wall" "$all" "$docked"
+  cli=0
+  [[ $have_cli == 1 ]] && cli=$(cli_campaign)
+  printf 'round %d: ddsperf %6d round trips/s (waitset mode %6d) | lockstep %6.0f steps/s, campaign %.2f s (%.2f s with process start/stop), %s/13 docked | harbour campaign %.2f s\n' \
+    "$i" "$rt" "$rtw" "$sps" "$wall" "$all" "$docked" "$cli"
+  echo "$cli" >>"$tmp/cli"
+  echo "scale=3; $sps / $rt" | bc >>"$tmp/ratio"
   echo "$rt" >>"$tmp/rt"; echo "$rtw" >>"$tmp/rtw"; echo "$sps" >>"$tmp/steps"
   echo "$wall" >>"$tmp/wall"; echo "$all" >>"$tmp/all"
 done
 rt=$(median <"$tmp/rt"); rtw=$(median <"$tmp/rtw"); sps=$(median <"$tmp/steps")
-wall=$(median <"$tmp/wall"); all=$(median <"$tmp/all")
-ratio=$(echo "scale=3; $sps / $rt" | bc)
-printf 'median: ddsperf %.0f round trips/s (waitset mode %.0f), lockstep %.0f steps/s, ratio %.2f (bar 0.50); 13-run calm campaign %.2f s wall, %.2f s with process start/stop (bar 5 s)\n' \
-  "$rt" "$rtw" "$sps" "$ratio" "$wall" "$all"
+wall=$(median <"$tmp/wall"); all=$(median <"$tmp/all"); cli=$(median <"$tmp/cli")
+ratio=$(median <"$tmp/ratio") # per round (the two measured back to back), then the median
+printf 'median: ddsperf %.0f round trips/s (waitset mode %.0f), lockstep %.0f steps/s, ratio %.2f (bar 0.50); 13-run calm campaign %.2f s wall, %.2f s with process start/stop, harbour campaign %.2f s (bar 5 s)\n' \
+  "$rt" "$rtw" "$sps" "$ratio" "$wall" "$all" "$cli"

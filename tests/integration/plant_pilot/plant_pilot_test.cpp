@@ -342,6 +342,33 @@ TEST(plant_pilot, killed_pilot_in_real_time_gives_rpm_0_via_liveliness)
     EXPECT_EQ(h.terminal("boat1", 1).has_value(), false) << "the run goes on, at rpm 0";
 }
 
+TEST(plant_pilot, stale_command_in_real_time_gives_rpm_0)
+{
+    constexpr int domain = 29;
+    auto plant = start_plant(domain);
+    harness h(domain, true); // the test is a commander that goes quiet (its writer stays alive)
+    run_spec r;
+    r.commander = "test";
+    r.mode = harbour_msg_MODE_REALTIME;
+    r.warp = 2.0;
+    r.step_timeout_s = 0.3; // real time: a command older than this (wall) is stale
+    r.u0 = 1.0;
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return !h.states("boat1", 1).empty(); }, 10s))
+        << plant->output();
+    h.command("boat1", 1, 0, 0.0, 600.0);
+    ASSERT_TRUE(plant->wait_output("commands from 'test' in force", 5s)) << plant->output();
+    const auto sent = steady::now();
+    const auto said = plant->wait_output("older than 0.3 s): rpm 0, rudder held", 5s);
+    ASSERT_TRUE(said.has_value()) << plant->output();
+    const double after_s = std::chrono::duration<double>(*said - sent).count();
+    EXPECT_GE(after_s, 0.25); // not before the command is stale
+    EXPECT_LT(after_s, 1.0); // and soon after (one real-time step is 0.05 s)
+    plant->signal(SIGTERM);
+    ASSERT_EQ(plant->wait_exit(5s), 0);
+    EXPECT_EQ(plant->output().find("lost (liveliness)"), std::string::npos) << plant->output();
+}
+
 TEST(plant_pilot, non_finite_command_is_rejected_and_counted)
 {
     constexpr int domain = 23;
