@@ -42,6 +42,8 @@ TEST(plant_commander, compose_in_one_process)
     dds::writer<harbour_msg_DockingGoal> w_goal(pp, t_goal, dds::qos::latched());
     dds::writer<harbour_msg_RunControl> w_control(pp, t_control, dds::qos::latched());
     dds::reader<harbour_msg_RunEvent> r_event(pp, t_event, dds::qos::events());
+    dds::topic<harbour_msg_ShipState> t_state(pp);
+    dds::reader<harbour_msg_ShipState> r_state(pp, t_state, dds::qos::state_stream());
     harbour_msg_DockingGoal g{};
     dds::set_string(g.vessel_id, "boat1");
     g.run_id = 1;
@@ -64,18 +66,27 @@ TEST(plant_commander, compose_in_one_process)
     w_control.write(c);
 
     dds::read_condition rc(r_event);
+    dds::read_condition sc(r_state);
     dds::waitset ws(pp);
     ws.attach(rc, 1);
+    ws.attach(sc, 2);
     std::vector<harbour_msg_RunEvent> events;
+    std::vector<harbour_msg_ShipState> states;
     const auto deadline = std::chrono::steady_clock::now() + 20s;
-    bool docked = false;
-    while (!docked && std::chrono::steady_clock::now() < deadline) {
+    long long docked_step = -1;
+    // Until DOCKED at k and the plant's last state, k+1, are both seen: the run is over.
+    while (std::chrono::steady_clock::now() < deadline
+        && (docked_step < 0 || states.empty() || states.back().step < docked_step + 1)) {
         ws.wait(500ms);
         r_event.take(events);
+        r_state.take(states);
         for (const auto& e : events) {
-            docked |= e.kind == harbour_msg_EVENT_DOCKED;
+            if (e.kind == harbour_msg_EVENT_DOCKED) {
+                docked_step = e.step;
+            }
         }
     }
+    const bool docked = docked_step >= 0;
     plant.stop();
     pilot.stop();
     plant_thread.join();
