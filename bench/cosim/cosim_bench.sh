@@ -57,15 +57,20 @@ ddsperf_rate() {
 cosim_run() {
   local t0 t1 readers=1 procs=()
   t0=$(date +%s.%N)
+  [[ $have_logger == 1 ]] && readers=2
+  # Start order matters: Cyclone sends a sample to its readers' locators in port order, and a
+  # process started earlier gets a lower participant index, hence port. Pilot and plant first
+  # put the logger last on every send of the lockstep exchange (measured: ~1.5x the rate of
+  # logger-first; docs/benchmarks.md).
+  "$bin/harbour-pilot" --domain 101 --log-level warn >"$tmp/pilot.log" 2>&1 &
+  procs+=($!)
+  "$bin/harbour-plant" --domain 101 --log-level warn --min-state-readers $readers >"$tmp/plant.log" 2>&1 &
+  procs+=($!)
   if [[ $have_logger == 1 ]]; then
     rm -f "$tmp"/log.db*
     "$bin/harbour-logger" --domain 101 --db "$tmp/log.db" --log-level warn >"$tmp/logger.log" 2>&1 &
-    procs+=($!); readers=2
+    procs+=($!)
   fi
-  "$bin/harbour-plant" --domain 101 --log-level warn --min-state-readers $readers >"$tmp/plant.log" 2>&1 &
-  procs+=($!)
-  "$bin/harbour-pilot" --domain 101 --log-level warn >"$tmp/pilot.log" 2>&1 &
-  procs+=($!)
   pids+=("${procs[@]}")
   "$bin/harbour-bench-cosim" --domain 101 --readers $readers --repeat "$repeat" --quiet >"$tmp/cosim.txt"
   kill -TERM "${procs[@]}"
