@@ -263,6 +263,8 @@ struct commander_node::impl {
         info.step = s.step;
         info.t_s = s.t;
         info.realtime = v.realtime.count(s.run_id) != 0;
+        info.pose_valid = (s.valid & harbour_msg_STATE_VALID_POSE) != 0;
+        info.velocity_valid = (s.valid & harbour_msg_STATE_VALID_VELOCITY) != 0;
         if (written > 0) {
             info.age_s = std::max(0.0, static_cast<double>(dds_time() - written) * 1e-9);
         }

@@ -78,9 +78,9 @@ dynamics::command ann_policy::command(const dynamics::state& s, const guidance::
 dynamics::command ann_policy::command_at(
     const commander::step_info& info, const dynamics::state& s, const guidance::docking_goal& g)
 {
-    return decide(
-        step_context{info.vessel, info.run_id, info.step, info.t_s, info.realtime, info.age_s}, s,
-        g);
+    return decide(step_context{info.vessel, info.run_id, info.step, info.t_s, info.realtime,
+                      info.age_s, info.pose_valid, info.velocity_valid},
+        s, g);
 }
 
 dynamics::command ann_policy::decide(
@@ -92,7 +92,7 @@ dynamics::command ann_policy::decide(
     }
     vessel_memory& mem = memory(ctx.vessel);
     if (ctx.run_id != mem.run_id) {
-        mem = vessel_memory{mem.id, 0.0, false, ctx.run_id};
+        mem = vessel_memory{mem.id, 0.0, false, false, ctx.run_id};
     }
     if (!current_) {
         ++counters_.no_model;
@@ -119,6 +119,20 @@ dynamics::command ann_policy::decide(
         spdlog::info(
             "{} run {} step {}: fresh ShipState again, steering", ctx.vessel, ctx.run_id, ctx.step);
     }
+    // The network would be fed a default in place of what was not measured: hold instead.
+    const bool needs_velocity = current_->features != ann::feature_set::paper;
+    if (!ctx.pose_valid || (needs_velocity && !ctx.velocity_valid)) {
+        ++counters_.incomplete;
+        if (!mem.incomplete) {
+            spdlog::warn("{} run {} step {}: ShipState without valid {} ({} features need it): "
+                         "rpm 0, rudder held at {:.1f}°",
+                ctx.vessel, ctx.run_id, ctx.step, ctx.pose_valid ? "velocity" : "pose",
+                ann::to_string(current_->features), mem.last_rudder_rad * 180.0 / std::numbers::pi);
+        }
+        mem.incomplete = true;
+        return dynamics::command{mem.last_rudder_rad, 0.0};
+    }
+    mem.incomplete = false;
     dynamics::command c;
     try {
         c = predict_command(*current_, s, g);
@@ -149,9 +163,10 @@ std::string ann_policy::summary() const
     const auto& c = counters_;
     const auto m = newest();
     return fmt::format("network answers {} (rudder clamped {}, rpm clamped {}); stale states {}; "
+                       "incomplete states {}; "
                        "before any model {}; non-finite outputs {}; model swaps {}; model {}",
         c.answered.load(), c.rudder_clamped.load(), c.rpm_clamped.load(), c.stale.load(),
-        c.no_model.load(), c.non_finite.load(), c.swaps.load(),
+        c.incomplete.load(), c.no_model.load(), c.non_finite.load(), c.swaps.load(),
         m ? m->describe() : std::string("none"));
 }
 

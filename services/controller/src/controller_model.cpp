@@ -133,8 +133,7 @@ std::shared_ptr<const controller_model> prepare(
 std::shared_ptr<const controller_model> load_file(const std::string& path)
 {
     // load_model's messages already start with the path; logs name the model by its file name.
-    return prepare(
-        ann::load_model(path), std::filesystem::path(path).filename().string(), 0, path);
+    return prepare(ann::load_model(path), std::filesystem::path(path).filename().string(), 0, path);
 }
 
 std::shared_ptr<const controller_model> parse_update(

@@ -157,6 +157,24 @@ TEST(ann_policy, stale_real_time_state_gives_rpm_0_with_rudder_held)
     EXPECT_EQ(p.counters().stale.load(), 1u);
 }
 
+TEST(ann_policy, state_without_what_the_model_needs_gives_rpm_0)
+{
+    ctl::ann_policy paper({}, ctl::prepare(constant_model(0.2, 500), "p", 1, "p"));
+    ctl::ann_policy kin(
+        {}, ctl::prepare(constant_model(0.2, 500, ann::feature_set::kinematic), "k", 1, "k"));
+    auto no_velocity = step(1);
+    no_velocity.velocity_valid = false;
+    auto no_pose = step(2);
+    no_pose.pose_valid = false;
+    EXPECT_DOUBLE_EQ(paper.decide(no_velocity, somewhere, berth).rpm, 500.0); // x, y, ψ only
+    EXPECT_DOUBLE_EQ(paper.decide(no_pose, somewhere, berth).rpm, 0.0);
+    EXPECT_DOUBLE_EQ(kin.decide(step(0), somewhere, berth).rpm, 500.0);
+    const auto held = kin.decide(no_velocity, somewhere, berth);
+    EXPECT_DOUBLE_EQ(held.rpm, 0.0);
+    EXPECT_DOUBLE_EQ(held.rudder_rad, 0.2);
+    EXPECT_EQ(kin.counters().incomplete.load(), 1u);
+}
+
 TEST(ann_policy, non_finite_output_is_a_domain_error)
 {
     auto m = constant_model(0, 400);

@@ -31,6 +31,9 @@ struct step_info {
     // Wall time from the writer's source timestamp to now (s, ≥ 0): how old the state is when
     // answered. Meaningful on one host or with synchronised clocks; 0 when unknown.
     double age_s = 0.0;
+    // ShipState.valid: whether x, y, psi and u, v, r were measured (a GNSS feed may lack some).
+    bool pose_valid = true;
+    bool velocity_valid = true;
 };
 
 // State → command. Called under the node's mutex, on Cyclone's receive thread (listener

@@ -37,6 +37,7 @@ struct policy_counters {
     std::atomic<std::uint64_t> rudder_clamped{0}; // network rudder beyond ±rudder_max_rad
     std::atomic<std::uint64_t> rpm_clamped{0}; // network rpm outside [rpm_min, rpm_max]
     std::atomic<std::uint64_t> stale{0}; // real time: states too old → rpm 0
+    std::atomic<std::uint64_t> incomplete{0}; // state lacks a quantity the model needs → rpm 0
     std::atomic<std::uint64_t> no_model{0}; // states that came before any model → rpm 0
     std::atomic<std::uint64_t> non_finite{0}; // network gave NaN/inf → FAULT
     std::atomic<std::uint64_t> swaps{0}; // models taken into use after the first
@@ -50,6 +51,8 @@ struct step_context {
     double t_s = 0.0; // sim time of the state (s)
     bool realtime = false; // the run steps on the wall clock
     double age_s = 0.0; // wall time since the state was written (s); 0 when unknown
+    bool pose_valid = true; // x, y, psi measured
+    bool velocity_valid = true; // u, v, r measured
 };
 
 class ann_policy : public commander::policy {
@@ -79,6 +82,7 @@ private:
         std::string id;
         double last_rudder_rad = 0.0; // held while states are stale
         bool stale = false; // the last answer was a stale-state rpm 0
+        bool incomplete = false; // the last answer was an incomplete-state rpm 0
         std::uint32_t run_id = 0;
     };
     vessel_memory& memory(std::string_view vessel);

@@ -45,8 +45,8 @@ dynamics::command predict_command(
 std::shared_ptr<const controller_model> prepare(
     ann::model m, std::string id, std::uint32_t version, std::string origin);
 
-// Reads and prepares a model file (id = its file name, version 0). Throws common::input_error for a file
-// that is missing, unreadable, corrupt or unsupported; the message names the file.
+// Reads and prepares a model file (id = its file name, version 0). Throws common::input_error for a
+// file that is missing, unreadable, corrupt or unsupported; the message names the file.
 std::shared_ptr<const controller_model> load_file(const std::string& path);
 
 // Parses and prepares the JSON text of a ModelUpdate. Throws common::input_error as above.
