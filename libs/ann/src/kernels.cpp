@@ -134,8 +134,9 @@ struct chunk {
 }
 #endif
 constexpr int kAxpyBlock = 2;
-constexpr int kDotOut = 2;
-constexpr int kDotIn = 1;
+constexpr int kAxpyChunks = 1;
+constexpr int kDotOut = 1;
+constexpr int kDotIn = 2;
 #include "kernels_impl.inc"
 } // namespace baseline
 
@@ -176,8 +177,9 @@ struct chunk {
     return {a.lo * b.lo, a.hi * b.hi};
 }
 constexpr int kAxpyBlock = 4;
-constexpr int kDotOut = 2;
-constexpr int kDotIn = 2;
+constexpr int kAxpyChunks = 1;
+constexpr int kDotOut = 1;
+constexpr int kDotIn = 4;
 #include "kernels_impl.inc"
 } // namespace v3
 #pragma GCC pop_options
@@ -203,9 +205,12 @@ typedef double chunk __attribute__((vector_size(64), aligned(8)));
 {
     return c[l];
 }
+// Blocking measured on a Zen 5 (bench/ann: 5×15 batch 35 → 26 µs): 16 accumulators in the axpy,
+// 25 in the gradient, of the 32 registers.
 constexpr int kAxpyBlock = 8;
-constexpr int kDotOut = 4;
-constexpr int kDotIn = 3;
+constexpr int kAxpyChunks = 2;
+constexpr int kDotOut = 5;
+constexpr int kDotIn = 5;
 #include "kernels_impl.inc"
 } // namespace v4
 #pragma GCC pop_options

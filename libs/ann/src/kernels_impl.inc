@@ -3,6 +3,7 @@
 //   chunk                 eight doubles (rows s0..s0+7 of one unit) in that level's registers
 //   load(p), store(p, c), splat(x), lane(c, l), and chunk + chunk, chunk * chunk
 //   kAxpyBlock            outputs per axpy block (register blocking; does not change results)
+//   kAxpyChunks           chunks (8 rows each) per axpy block (ditto)
 //   kDotOut, kDotIn       outputs × inputs per gradient block (ditto)
 // Results depend only on the order of operations written here, which is the same for every
 // level: an axpy sums over its inputs in index order; a dot product keeps one partial sum per
@@ -75,27 +76,52 @@ HARBOUR_ANN_INLINE void activate_any(act a, double* v, std::ptrdiff_t n)
     }
 }
 
-// z(s, j) = init(j) + Σ_i x(s, i)·m(j, i) for JB consecutive j from j0, m(j, i) = m[j·mj + i·mi].
-template <int JB>
-HARBOUR_ANN_INLINE void axpy_block(double* __restrict z, const double* __restrict x,
-    const double* __restrict m, const double* __restrict init, std::ptrdiff_t rows, int nsum,
-    std::ptrdiff_t mj, std::ptrdiff_t mi, int j0)
+// z(s, j) = init(j) + Σ_i x(s, i)·m(j, i) for JB consecutive j from j0, m(j, i) = m[j·mj + i·mi],
+// rows [0, rows) in groups of C chunks (C·8 rows share each broadcast weight), then single chunks.
+template <int JB, int C>
+HARBOUR_ANN_INLINE void axpy_rows(double* __restrict z, const double* __restrict x,
+                                  const double* __restrict m, const double* __restrict init,
+                                  std::ptrdiff_t rows, std::ptrdiff_t s_begin, std::ptrdiff_t s_end,
+                                  int nsum, std::ptrdiff_t mj, std::ptrdiff_t mi, int j0)
 {
-    for (std::ptrdiff_t s0 = 0; s0 < rows; s0 += 8) {
-        chunk acc[JB];
+    for (std::ptrdiff_t s0 = s_begin; s0 + 8 * C <= s_end; s0 += 8 * C) {
+        chunk acc[JB][C];
         for (int jj = 0; jj < JB; ++jj) {
-            acc[jj] = splat(init != nullptr ? init[j0 + jj] : 0.0);
+            const chunk b = splat(init != nullptr ? init[j0 + jj] : 0.0);
+            for (int c = 0; c < C; ++c) {
+                acc[jj][c] = b;
+            }
         }
         for (int i = 0; i < nsum; ++i) {
-            const chunk xi = load(x + i * rows + s0);
+            chunk xi[C];
+            for (int c = 0; c < C; ++c) {
+                xi[c] = load(x + i * rows + s0 + 8 * c);
+            }
             for (int jj = 0; jj < JB; ++jj) {
-                acc[jj] = acc[jj] + xi * splat(m[(j0 + jj) * mj + i * mi]);
+                const chunk w = splat(m[(j0 + jj) * mj + i * mi]);
+                for (int c = 0; c < C; ++c) {
+                    acc[jj][c] = acc[jj][c] + xi[c] * w;
+                }
             }
         }
         for (int jj = 0; jj < JB; ++jj) {
-            store(z + (j0 + jj) * rows + s0, acc[jj]);
+            for (int c = 0; c < C; ++c) {
+                store(z + (j0 + jj) * rows + s0 + 8 * c, acc[jj][c]);
+            }
         }
     }
+}
+
+template <int JB>
+HARBOUR_ANN_INLINE void axpy_block(double* __restrict z, const double* __restrict x,
+                                   const double* __restrict m, const double* __restrict init,
+                                   std::ptrdiff_t rows, int nsum, std::ptrdiff_t mj,
+                                   std::ptrdiff_t mi, int j0)
+{
+    constexpr std::ptrdiff_t group = 8 * kAxpyChunks;
+    const std::ptrdiff_t grouped = rows / group * group;
+    axpy_rows<JB, kAxpyChunks>(z, x, m, init, rows, 0, grouped, nsum, mj, mi, j0);
+    axpy_rows<JB, 1>(z, x, m, init, rows, grouped, rows, nsum, mj, mi, j0);
 }
 
 // The remainder block (fewer than JB outputs), by compile-time recursion down to 1.

@@ -28,8 +28,7 @@ public:
     // Uniform double in [lo, hi): lo + (hi − lo)·uniform01().
     double uniform(double lo, double hi);
 
-    // Uniform integer in [0, n) without modulo bias (rejection of the top partial range).
-    // n must be > 0.
+    // Uniform integer in [0, n), exactly (Lemire's multiply-shift with rejection). n must be > 0.
     std::uint64_t below(std::uint64_t n);
 
     // Fisher–Yates shuffle, from the last element down, with below(i + 1) for element i.
