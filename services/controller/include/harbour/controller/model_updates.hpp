@@ -8,7 +8,7 @@
 // updates that are for this controller's vessel and newer than what it has.
 //
 // "Newer": another model_id than the newest model seen, or the same model_id with a higher
-// version. A file model given with --model counts as (its path, version 0).
+// version. A file model given with --model counts as (its file name, version 0).
 
 #include "harbour/controller/ann_policy.hpp"
 #include "harbour/dds/dds.hpp"
