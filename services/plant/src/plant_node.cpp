@@ -46,6 +46,8 @@ constexpr double min_discovery_timeout_s = 5.0;
 // How long a START that arrives during an active run waits for that run's terminal event
 // before it supersedes the run (ABORTED "superseded by run N").
 constexpr double supersede_grace_s = 0.1;
+// Lockstep discovery (before ShipState(0)) is re-checked this often besides on status wakes.
+constexpr std::chrono::milliseconds discovery_recheck{50};
 // Real time: at most this many overdue steps are integrated in one go before the loop looks at
 // its inputs again (a stalled process catches up in bursts, not in one unbounded loop).
 constexpr int max_catch_up_steps = 50;
@@ -101,6 +103,9 @@ struct vessel {
     double held_rudder_rad = 0;
 
     std::set<std::uint32_t> finished; // run ids that ended (START replays are ignored)
+
+    steady::time_point discovery_since{};
+    bool discovery_warned = false;
 
     // A START that arrived while a run was active, held for supersede_grace_s.
     bool start_pending = false;
@@ -434,6 +439,8 @@ struct plant_node::impl {
         const auto now = steady::now();
         if (rc.mode == harbour_msg_MODE_LOCKSTEP) {
             v.ph = phase::discovering;
+            v.discovery_since = now;
+            v.discovery_warned = false;
             v.deadline = now
                 + std::chrono::duration_cast<steady::duration>(
                     fsec(std::max(rc.step_timeout_s, min_discovery_timeout_s)));
@@ -717,7 +724,19 @@ struct plant_node::impl {
             case phase::idle:
                 break;
             case phase::discovering:
-                if (now >= v.deadline) {
+                // Matching normally wakes the loop through the status conditions; re-checking
+                // here as well costs nothing and never leaves a START waiting on a missed wake.
+                try_begin(v);
+                if (v.ph == phase::discovering && !v.discovery_warned
+                    && now - v.discovery_since > std::chrono::seconds(1)) {
+                    v.discovery_warned = true;
+                    spdlog::warn("{} run {}: still waiting for '{}' (a ShipState reader and a "
+                                 "ShipCommand writer in one process{}; {} of {} ShipState "
+                                 "readers matched)",
+                        v.id, v.run_id, v.commander, v.waves ? ", and a wave provider" : "",
+                        w_state.matched_reader_participants().size(), opt.min_state_readers);
+                }
+                if (v.ph == phase::discovering && now >= v.deadline) {
                     end_run(v, true, harbour_msg_EVENT_ABORTED,
                         fmt::format("no {}'{}' with a ShipCommand writer and a ShipState "
                                     "reader discovered within {}",
@@ -774,6 +793,8 @@ struct plant_node::impl {
             case phase::idle:
                 break;
             case phase::discovering:
+                next = std::min({next, v.deadline, now + discovery_recheck});
+                break;
             case phase::waiting:
                 next = std::min(next, v.deadline);
                 break;

@@ -253,6 +253,9 @@ TEST(plant_pilot, calm_campaign_docks_all_13_headings)
     }
     const double wall_s = std::chrono::duration<double>(steady::now() - t0).count();
     std::printf("13 calm runs through plant + pilot processes in %.2f s wall\n", wall_s);
+    // The plant ends the last run when the pilot's DOCKED reaches it, which may be just after
+    // the test saw the last state.
+    EXPECT_TRUE(plant->wait_output("boat1 run 13: ended by 'pilot'", 5s)) << plant->output();
     plant->signal(SIGTERM);
     pilot->signal(SIGTERM);
     EXPECT_EQ(plant->wait_exit(5s), 0) << plant->output();
