@@ -46,6 +46,9 @@ constexpr double min_discovery_timeout_s = 5.0;
 // How long a START that arrives during an active run waits for that run's terminal event
 // before it supersedes the run (ABORTED "superseded by run N").
 constexpr double supersede_grace_s = 0.1;
+// How long a newly seen commander or wave provider must have been matched on this side before
+// the first ShipState(0) is sent to it (its side of the match completes meanwhile).
+constexpr std::chrono::milliseconds first_contact_settle{250};
 // Lockstep discovery (before ShipState(0)) is re-checked this often besides on status wakes.
 constexpr std::chrono::milliseconds discovery_recheck{50};
 // Real time: at most this many overdue steps are integrated in one go before the loop looks at
@@ -144,6 +147,8 @@ struct plant_node::impl {
     // Every ShipState and RunEvent leaves through it, in order; writes never block (a receive
     // callback must not) and what could not go at once is sent by the loop thread.
     dds::outbox out;
+    // When each answering process was first seen with both endpoints matched.
+    std::vector<std::pair<dds_guid_t, steady::time_point>> first_contact;
     plant_counters counters;
     std::vector<std::unique_ptr<vessel>> vessels;
 
@@ -458,24 +463,46 @@ struct plant_node::impl {
     }
 
     // Lockstep: ShipState(0) goes out only when the commander (and in waves the wave provider)
-    // will receive it: a reliable writer delivers to the readers matched when it writes.
-    bool participants_ready(const vessel& v) const
+    // will receive it. A reliable writer delivers to the readers matched when it writes, and a
+    // VOLATILE reader that matches the writer only afterwards skips what was written before.
+    // This plant sees its own side of the match only; the other side completes within
+    // milliseconds of it on loopback, so a process is trusted once it has been seen with both
+    // endpoints for first_contact_settle (once per process, not per run).
+    bool participants_ready(const vessel& v)
     {
         const auto readers = w_state.matched_reader_participants();
         if (readers.size() < opt.min_state_readers) {
             return false;
         }
-        const auto has_reader = [&](const dds_guid_t& p) {
-            return std::any_of(readers.begin(), readers.end(),
-                [&](const dds_guid_t& q) { return dds::same_guid(p, q); });
+        const auto now = steady::now();
+        const auto settled = [&](const dds_guid_t& p) {
+            if (std::none_of(readers.begin(), readers.end(),
+                    [&](const dds_guid_t& q) { return dds::same_guid(p, q); })) {
+                return false;
+            }
+            for (const auto& [guid, since] : first_contact) {
+                if (dds::same_guid(guid, p)) {
+                    return now - since >= first_contact_settle;
+                }
+            }
+            first_contact.emplace_back(p, now);
+            return false;
         };
         const auto commanders = r_command.matched_writer_participants();
-        if (std::none_of(commanders.begin(), commanders.end(), has_reader)) {
+        // Every candidate is looked at (no short cut), so each one's first contact is noted.
+        bool commander = false;
+        for (const auto& p : commanders) {
+            commander |= settled(p);
+        }
+        if (!commander) {
             return false;
         }
         if (v.waves) {
-            const auto providers = r_wave.matched_writer_participants();
-            if (std::none_of(providers.begin(), providers.end(), has_reader)) {
+            bool provider = false;
+            for (const auto& p : r_wave.matched_writer_participants()) {
+                provider |= settled(p);
+            }
+            if (!provider) {
                 return false;
             }
         }
