@@ -15,7 +15,9 @@
 #include "harbour/ann/model.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
+#include "harbour/config/ship_file.hpp"
 #include "harbour/dataset/dataset.hpp"
+#include "harbour/dds/dds.hpp"
 
 #include <cxxopts.hpp>
 
@@ -24,6 +26,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +60,13 @@ struct train_config {
     std::string export_csv;
     bool quiet = false;
     std::string command_line;
+    // --publish: the model as a ModelUpdate on this domain, for a running controller.
+    bool publish = false;
+    int domain = 0;
+    std::string vessel = "boat1";
+    std::string model_id;
+    std::uint32_t model_version = 0;
+    double publish_wait_s = 10.0;
 };
 
 std::string flag_value(const cxxopts::ParseResult& args, const char* name)
@@ -109,6 +119,16 @@ train_config parse_options(int argc, char** argv)
         ("export-dataset", "also write the samples with their split part as CSV",
          cxxopts::value<std::string>())
         ("quiet", "no progress line on stderr")
+        ("publish", "also send the model as a ModelUpdate (DDS) to running controllers")
+        ("domain", "--publish: DDS domain id 0..232", cxxopts::value<std::string>())
+        ("vessel", "--publish: vessel the model is for",
+         cxxopts::value<std::string>()->default_value("boat1"))
+        ("model-id", "--publish: model id (default: the --out file name without .json)",
+         cxxopts::value<std::string>())
+        ("model-version", "--publish: version of model-id (default: seconds since 1970, so a "
+         "later training is newer)", cxxopts::value<std::string>())
+        ("publish-wait", "--publish: wait this long for a controller to receive it (s)",
+         cxxopts::value<std::string>()->default_value("10"))
         ("h,help", "this help");
     // clang-format on
     cxxopts::ParseResult args;
@@ -217,6 +237,37 @@ train_config parse_options(int argc, char** argv)
         c.export_csv = flag_value(args, "export-dataset");
     }
     c.quiet = args.count("quiet") > 0;
+    c.publish = args.count("publish") > 0;
+    if (c.publish) {
+        if (!args.count("domain")) {
+            throw input_error("--publish needs --domain (the controllers' DDS domain id)");
+        }
+        c.domain
+            = static_cast<int>(hc::parse_integer(flag_value(args, "domain"), "--domain", 0, 232));
+        c.vessel = flag_value(args, "vessel");
+        if (c.vessel.empty() || c.vessel.size() > 31) {
+            throw input_error("--vessel must be 1..31 characters");
+        }
+        c.model_id = args.count("model-id") ? flag_value(args, "model-id")
+                                            : std::filesystem::path(c.out).stem().string();
+        if (c.model_id.empty() || c.model_id.size() > 63) {
+            throw input_error("--model-id must be 1..63 characters (got '" + c.model_id + "')");
+        }
+        c.model_version = args.count("model-version")
+            ? static_cast<std::uint32_t>(hc::parse_integer(
+                flag_value(args, "model-version"), "--model-version", 0, 4294967295LL))
+            : static_cast<std::uint32_t>(std::time(nullptr));
+        c.publish_wait_s = hc::parse_number(flag_value(args, "publish-wait"), "--publish-wait");
+        if (!(c.publish_wait_s > 0.0)) {
+            throw input_error("--publish-wait must be > 0 s");
+        }
+    } else {
+        for (const char* only : {"domain", "model-id", "model-version"}) {
+            if (args.count(only)) {
+                throw input_error(std::string("--") + only + " is only used with --publish");
+            }
+        }
+    }
     return c;
 }
 
@@ -472,6 +523,46 @@ void write_grid_csv(const std::filesystem::path& path, const std::vector<ann::ev
     }
 }
 
+// Sends the model file's text as a ModelUpdate (latched: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1)
+// and stays until a reader acknowledged it or the wait ran out: the writer's durability lasts
+// only as long as this process, so leaving at once could lose the update. Returns the number of
+// readers that had matched.
+std::size_t publish_model(const train_config& c, const ann::model& m)
+{
+    namespace hd = harbour::dds;
+    // Loopback only (DESIGN.md §11): our own config unless the caller chose one.
+    if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+        const std::string file = harbour::config::find_share_file(
+            "dds/cyclonedds-loopback.xml", harbour::cli::executable_dir());
+        ::setenv("CYCLONEDDS_URI", ("file://" + file).c_str(), 1);
+    }
+    const std::string text = ann::to_text(m);
+    const hd::participant pp(static_cast<dds_domainid_t>(c.domain));
+    const hd::topic<harbour_msg_ModelUpdate> topic(pp);
+    const hd::writer<harbour_msg_ModelUpdate> writer(pp, topic, hd::qos::latched());
+    harbour_msg_ModelUpdate msg{};
+    hd::set_string(msg.vessel_id, c.vessel);
+    hd::set_string(msg.model_id, c.model_id);
+    msg.version = c.model_version;
+    msg.train_mse = m.metrics.value("train_mse", std::numeric_limits<double>::quiet_NaN());
+    msg.test_mse = m.metrics.value("test_mse", std::numeric_limits<double>::quiet_NaN());
+    msg.model_json = const_cast<char*>(text.c_str());
+    writer.write(msg);
+    const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(c.publish_wait_s));
+    if (!writer.wait_for_readers(1, wait)) {
+        throw std::runtime_error("--publish: no ModelUpdate reader matched on domain "
+            + std::to_string(c.domain) + " within " + format_duration(c.publish_wait_s)
+            + " (is harbour-controller running there?); the model file " + c.out + " is written");
+    }
+    // A reader that matched but has not answered a heartbeat yet is not waited for by
+    // dds_wait_for_acks (Cyclone skips readers that never acknowledged), so give the historical
+    // sample time to reach it (a few heartbeat periods) before waiting for the acknowledgements.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    writer.wait_for_acks(wait);
+    return writer.publication_matched().current_count;
+}
+
 int run_train(int argc, char** argv)
 {
     const train_config c = parse_options(argc, argv);
@@ -605,6 +696,14 @@ int run_train(int argc, char** argv)
         line("", best);
     }
     std::printf("model: %s\n", c.out.c_str());
+    if (c.publish) {
+        std::fflush(stdout);
+        const std::size_t readers = publish_model(c, model);
+        std::printf("published: ModelUpdate '%s' v%u for %s (%zu bytes) on domain %d, %zu "
+                    "reader(s)\n",
+            c.model_id.c_str(), c.model_version, c.vessel.c_str(), ann::to_text(model).size(),
+            c.domain, readers);
+    }
     return harbour::common::exit_ok;
 }
 

@@ -1,8 +1,10 @@
 // `harbour train` as a user runs it: the real binary on a log written by the real logstore
-// writer. Checks the model file, the report, the grid and its thread-count independence, and that
-// every bad input is one line on stderr with exit status 2.
+// writer. Checks the model file, the report, the grid and its thread-count independence, that
+// every bad input is one line on stderr with exit status 2, and --publish (a test-side reader on
+// loopback, domains 61–62).
 
 #include "harbour/ann/model.hpp"
+#include "harbour/dds/dds.hpp"
 #include "harbour/logstore/writer.hpp"
 
 #include <gmock/gmock.h>
@@ -101,23 +103,24 @@ protected:
     fs::path path(const std::string& name) const { return dir_ / name; }
 
     // Runs harbour with argv as given (no shell), stdout/stderr to files; always waited for.
+    // Everything the child needs is built before fork (only async-signal-safe calls after it).
     result run(const std::vector<std::string>& args)
     {
         const fs::path out = path("stdout.txt"), err = path("stderr.txt");
+        std::vector<std::string> all{HARBOUR_BIN};
+        all.insert(all.end(), args.begin(), args.end());
+        std::vector<char*> argv;
+        for (auto& a : all) {
+            argv.push_back(a.data());
+        }
+        argv.push_back(nullptr);
         const pid_t pid = ::fork();
         if (pid == 0) {
             const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
             const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
             ::dup2(o, 1);
             ::dup2(e, 2);
-            std::vector<std::string> all{HARBOUR_BIN};
-            all.insert(all.end(), args.begin(), args.end());
-            std::vector<char*> argv;
-            for (auto& a : all) {
-                argv.push_back(a.data());
-            }
-            argv.push_back(nullptr);
-            ::execv(HARBOUR_BIN, argv.data());
+            ::execv(argv[0], argv.data());
             ::_exit(127);
         }
         int status = 0;
@@ -270,4 +273,52 @@ TEST_F(TrainCli, bad_input_is_one_line_and_exit_2)
         EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
         EXPECT_FALSE(fs::exists(out)) << c.message;
     }
+}
+
+TEST_F(TrainCli, publish_sends_the_model_file_as_a_model_update)
+{
+    namespace hd = harbour::dds;
+    write_log(path("log.db"), 3, 60);
+    const hd::participant pp(61);
+    const hd::topic<harbour_msg_ModelUpdate> topic(pp);
+    const hd::reader<harbour_msg_ModelUpdate> reader(pp, topic, hd::qos::latched());
+    const auto r = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--epochs",
+        "5", "--layers", "1", "--width", "3", "--out", path("dock-a.json").string(), "--publish",
+        "--domain", "61", "--vessel", "boat7", "--model-version", "42", "--quiet"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("published: ModelUpdate 'dock-a' v42 for boat7"));
+    // The trainer waited for our acknowledgement before it exited: the sample is here.
+    std::vector<std::string> texts;
+    std::string vessel, id;
+    std::uint32_t version = 0;
+    double test_mse = 0;
+    reader.take_each([&](const harbour_msg_ModelUpdate& u, const dds_sample_info_t&) {
+        texts.emplace_back(u.model_json != nullptr ? u.model_json : "");
+        vessel = std::string(hd::get_string(u.vessel_id));
+        id = std::string(hd::get_string(u.model_id));
+        version = u.version;
+        test_mse = u.test_mse;
+    });
+    ASSERT_EQ(texts.size(), 1u);
+    EXPECT_EQ(texts[0], slurp(path("dock-a.json"))); // the file, byte for byte
+    EXPECT_EQ(vessel, "boat7");
+    EXPECT_EQ(id, "dock-a");
+    EXPECT_EQ(version, 42u);
+    const auto m = harbour::ann::parse_model(texts[0], "update");
+    EXPECT_EQ(test_mse, m.metrics.at("test_mse").get<double>());
+}
+
+TEST_F(TrainCli, publish_without_a_controller_fails_but_keeps_the_file)
+{
+    write_log(path("log.db"), 3, 60);
+    const auto r = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--epochs",
+        "2", "--layers", "1", "--width", "3", "--out", path("m.json").string(), "--publish",
+        "--domain", "62", "--publish-wait", "0.5", "--quiet"});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_THAT(r.err, HasSubstr("no ModelUpdate reader matched on domain 62"));
+    EXPECT_TRUE(fs::exists(path("m.json")));
+    const auto bad = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--out",
+        path("n.json").string(), "--publish"});
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_THAT(bad.err, HasSubstr("--publish needs --domain"));
 }
