@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 using steady = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-std::atomic<int> interrupted {0};
+std::atomic<int> interrupted{0};
 extern "C" void on_interrupt(int sig)
 {
     interrupted.store(sig);
@@ -87,9 +87,9 @@ public:
     }
 
     void start(const run_spec& s, const std::string& vessel, const std::string& commander,
-               const waves::hull_box& hull)
+        const waves::hull_box& hull)
     {
-        harbour_msg_DockingGoal g {};
+        harbour_msg_DockingGoal g{};
         dds::set_string(g.vessel_id, vessel);
         g.run_id = s.run_id;
         g.x = s.goal.x_m;
@@ -98,7 +98,7 @@ public:
         g.tolerance = s.goal.tolerance;
         w_goal_.write(g);
 
-        harbour_msg_RunControl c {};
+        harbour_msg_RunControl c{};
         dds::set_string(c.vessel_id, vessel);
         c.run_id = s.run_id;
         c.action = harbour_msg_ACTION_START;
@@ -128,7 +128,7 @@ public:
 
     void stop(std::uint32_t run_id, const std::string& vessel)
     {
-        harbour_msg_RunControl c {};
+        harbour_msg_RunControl c{};
         dds::set_string(c.vessel_id, vessel);
         c.run_id = run_id;
         c.action = harbour_msg_ACTION_STOP;
@@ -139,9 +139,8 @@ public:
     }
 
     // Waits up to `timeout` for RunEvents; returns the first terminal one of (vessel, run_id).
-    std::optional<harbour_msg_RunEvent> wait_terminal(const std::string& vessel,
-                                                      std::uint32_t run_id,
-                                                      std::chrono::nanoseconds timeout)
+    std::optional<harbour_msg_RunEvent> wait_terminal(
+        const std::string& vessel, std::uint32_t run_id, std::chrono::nanoseconds timeout)
     {
         ws_.wait(timeout);
         std::optional<harbour_msg_RunEvent> found;
@@ -178,7 +177,7 @@ std::string dead_child(launch::process_group& g)
 // Polls the log (read-only; WAL lets us read while the logger writes) until `run_id` has state
 // `last_step` committed, the timeout passes, or the logger is gone.
 bool wait_logged(const std::string& db, std::uint32_t run_id, std::int64_t last_step,
-                 std::chrono::milliseconds timeout, launch::process& logger)
+    std::chrono::milliseconds timeout, launch::process& logger)
 {
     const auto deadline = steady::now() + timeout;
     std::optional<logstore::reader> log;
@@ -234,7 +233,8 @@ struct cosim_session::impl {
     bool logger_ok = false;
 };
 
-cosim_session::cosim_session(session_options options) : impl_(std::make_unique<impl>())
+cosim_session::cosim_session(session_options options)
+    : impl_(std::make_unique<impl>())
 {
     auto& s = *impl_;
     s.o = std::move(options);
@@ -249,8 +249,7 @@ cosim_session::cosim_session(session_options options) : impl_(std::make_unique<i
         throw common::input_error("the controller needs a model file");
     }
     const std::string bin = executable_dir();
-    const auto ship = o.config.empty() ? dynamics::ship_params {}
-                                       : config::load_ship_file(o.config);
+    const auto ship = o.config.empty() ? dynamics::ship_params{} : config::load_ship_file(o.config);
     // The wave parameters travel with λ in metres, which needs the ship's length.
     s.hull = scenario::hull_from_ship(ship);
 
@@ -281,14 +280,13 @@ cosim_session::cosim_session(session_options options) : impl_(std::make_unique<i
     // The logger first, so it is there before the first sample; the plant waits for two
     // ShipState readers (commander and logger, three with the wave provider) before it publishes
     // step 0 of a lockstep run.
-    s.logger = &s.children.start(
-        {"logger", launch::resolve_executable("harbour-logger", bin), common_args({"--db", o.db}),
-         env},
+    s.logger = &s.children.start({"logger", launch::resolve_executable("harbour-logger", bin),
+                                     common_args({"--db", o.db}), env},
         sink);
-    s.plant = &s.children.start({"plant", launch::resolve_executable("harbour-plant", bin),
-                                 common_args({"--min-state-readers", o.with_waves ? "3" : "2"}),
-                                 env},
-                                sink);
+    s.plant = &s.children.start(
+        {"plant", launch::resolve_executable("harbour-plant", bin),
+            common_args({"--min-state-readers", o.with_waves ? "3" : "2"}), env},
+        sink);
     if (o.commander == "pilot") {
         s.commander = &s.children.start(
             {"pilot", launch::resolve_executable("harbour-pilot", bin), common_args({}), env},
@@ -296,13 +294,12 @@ cosim_session::cosim_session(session_options options) : impl_(std::make_unique<i
     } else {
         s.commander = &s.children.start(
             {"controller", launch::resolve_executable("harbour-controller", bin),
-             common_args({"--model", o.model}), env},
+                common_args({"--model", o.model}), env},
             sink);
     }
     if (o.with_waves) {
         s.wave = &s.children.start(
-            {"wave", launch::resolve_executable("harbour-wave", bin), common_args({}), env},
-            sink);
+            {"wave", launch::resolve_executable("harbour-wave", bin), common_args({}), env}, sink);
     }
 
     s.b = std::make_unique<bus>(o.domain);
@@ -317,8 +314,8 @@ cosim_session::cosim_session(session_options options) : impl_(std::make_unique<i
         }
         if (steady::now() >= deadline) {
             throw std::runtime_error(std::string("plant, ") + o.commander + ", logger"
-                                     + (o.with_waves ? " and wave provider" : "")
-                                     + " not all discovered within 15 s on domain " + domain);
+                + (o.with_waves ? " and wave provider" : "")
+                + " not all discovered within 15 s on domain " + domain);
         }
         std::this_thread::sleep_for(5ms);
     }
@@ -376,7 +373,7 @@ run_result cosim_session::run(const run_spec& spec)
     s.b->start(spec, s.o.vessel, s.o.commander, s.hull);
     const auto deadline = t0
         + std::chrono::duration_cast<steady::duration>(
-                              std::chrono::duration<double>(spec.run_timeout_s));
+            std::chrono::duration<double>(spec.run_timeout_s));
     std::optional<harbour_msg_RunEvent> e;
     // A child found dead is given the plant's step timeout to have the run end properly (a
     // silent commander is the plant's to report, with its reason).
@@ -416,8 +413,8 @@ run_result cosim_session::run(const run_spec& spec)
         const std::int64_t last = e->step + (by_commander && e->step >= 0 ? 1 : 0);
         if (!wait_logged(s.o.db, spec.run_id, last, 3s, *s.logger)) {
             std::fprintf(stderr,
-                         "harbour: run %u: the logger has not committed state %lld within 3 s\n",
-                         spec.run_id, static_cast<long long>(last));
+                "harbour: run %u: the logger has not committed state %lld within 3 s\n",
+                spec.run_id, static_cast<long long>(last));
         }
         r.ended_by_event = true;
         r.outcome = dds::event_kind_name(e->kind);
@@ -425,7 +422,7 @@ run_result cosim_session::run(const run_spec& spec)
         r.reason = std::string(dds::get_string(e->reason));
         r.step = e->step;
         r.t_s = e->t;
-        r.final_state = dynamics::state {e->x, e->y, e->psi, e->u, e->v, e->r};
+        r.final_state = dynamics::state{e->x, e->y, e->psi, e->u, e->v, e->r};
         r.err = guidance::error_to(r.final_state, spec.goal);
         if (!s.commander->running() && r.outcome != "DOCKED") {
             s.stop_reason = s.commander->name() + " " + s.commander->exit_status()->describe();

@@ -19,13 +19,13 @@
 namespace harbour::cli {
 
 struct session_options {
-    int domain = -1;                // DDS domain id; < 0: 110 + pid % 100
+    int domain = -1; // DDS domain id; < 0: 110 + pid % 100
     std::string vessel = "boat1";
-    std::string db;                 // log database (absolute path)
+    std::string db; // log database (absolute path)
     std::string log_level = "warn"; // children's log level
-    std::string config;             // ship file for plant and commander ("" = built-in)
-    bool with_waves = false;        // start harbour-wave as well
-    bool quiet_children = false;    // do not re-print the children's output
+    std::string config; // ship file for plant and commander ("" = built-in)
+    bool with_waves = false; // start harbour-wave as well
+    bool quiet_children = false; // do not re-print the children's output
     // The commander process: "pilot" (harbour-pilot) or "controller" (harbour-controller with
     // `model`, a model file).
     std::string commander = "pilot";
@@ -36,9 +36,9 @@ struct session_options {
 struct run_spec {
     std::uint32_t run_id = 0;
     scenario::condition condition = scenario::condition::calm;
-    dynamics::state initial {};
-    guidance::docking_goal goal {};
-    waves::wave_params waves {}; // used in waves
+    dynamics::state initial{};
+    guidance::docking_goal goal{};
+    waves::wave_params waves{}; // used in waves
     std::uint64_t seed = 1;
     double dt_s = 0.1;
     int substeps = 10;
@@ -52,12 +52,12 @@ struct run_spec {
 struct run_result {
     std::uint32_t run_id = 0;
     std::string outcome = "-"; // DOCKED, TIMEOUT, ABORTED, FAULT, STOPPED; "-" never ran
-    std::string origin;        // who ended it ("plant", "pilot", "controller", "campaign")
+    std::string origin; // who ended it ("plant", "pilot", "controller", "campaign")
     std::string reason;
-    std::int64_t step = -1;    // step of the terminal event
-    double t_s = 0.0 / 0.0;    // sim time of the terminal event (s); NaN: none
-    dynamics::state final_state {};
-    guidance::docking_error err {};
+    std::int64_t step = -1; // step of the terminal event
+    double t_s = 0.0 / 0.0; // sim time of the terminal event (s); NaN: none
+    dynamics::state final_state{};
+    guidance::docking_error err{};
     double wall_s = 0.0;
     bool ended_by_event = false;
 };
