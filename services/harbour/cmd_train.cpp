@@ -103,6 +103,8 @@ train_config parse_options(int argc, char** argv)
          "3..15 units)", cxxopts::value<std::string>())
         ("seed", "seed of the split, initial weights and batch order (-)",
          cxxopts::value<std::string>()->default_value("0"))
+        ("split-seed", "seed of the split alone, to vary the initial weights on a fixed split "
+         "(default: --seed)", cxxopts::value<std::string>())
         ("jobs", "threads for --grid (default: all cores)", cxxopts::value<std::string>())
         ("batch-size", "Adam minibatch (samples; min(this, training samples) is used)",
          cxxopts::value<std::string>()->default_value("200"))
@@ -174,6 +176,10 @@ train_config parse_options(int argc, char** argv)
         flag_value(args, "seed"), "--seed", 0, std::numeric_limits<long long>::max());
     c.split.seed = static_cast<std::uint64_t>(seed);
     c.train.seed = static_cast<std::uint64_t>(seed);
+    if (args.count("split-seed")) {
+        c.split.seed = static_cast<std::uint64_t>(hc::parse_integer(
+            flag_value(args, "split-seed"), "--split-seed", 0, std::numeric_limits<long long>::max()));
+    }
     c.train.epochs
         = static_cast<int>(hc::parse_integer(flag_value(args, "epochs"), "--epochs", 1, 10000000));
     c.train.batch_size = static_cast<int>(

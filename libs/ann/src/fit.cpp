@@ -114,7 +114,8 @@ double epoch_cost(const architecture& a, int inputs, int outputs)
     const double per_unit = a.hidden == activation::identity ? 1.0
         : a.hidden == activation::relu                       ? 2.0
                                                              : 12.0;
-    return 3.0 * weights + per_unit * units + 40.0; // + per-sample overhead (gather, loss)
+    // + per-sample overhead (shuffle, gather, loss, validation), fitted to a 5000-epoch grid.
+    return 3.0 * weights + per_unit * units + 500.0;
 }
 
 std::vector<evaluation> run_grid(const prepared_data& data, const std::vector<architecture>& grid,

@@ -137,14 +137,27 @@ standard_scaler standard_scaler::fit(const Eigen::MatrixXd& x)
     if (x.cols() < 1) {
         throw common::input_error("cannot fit a scaler to zero samples");
     }
+    // Plain sums in sample order (not Eigen's reductions, whose order follows the SIMD width the
+    // library was compiled for): the scalers feed every training, so they must not depend on
+    // compiler flags for a seed to give one model everywhere.
     standard_scaler s;
-    const double n = static_cast<double>(x.cols());
-    s.mean = x.rowwise().sum() / n;
-    s.scale = ((x.colwise() - s.mean).array().square().rowwise().sum() / n).sqrt().matrix();
-    for (Eigen::Index i = 0; i < s.scale.size(); ++i) {
-        if (!(s.scale(i) >= 10.0 * std::numeric_limits<double>::epsilon())) {
-            s.scale(i) = 1.0;
+    const Eigen::Index n = x.cols();
+    s.mean.resize(x.rows());
+    s.scale.resize(x.rows());
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+        double sum = 0.0;
+        for (Eigen::Index j = 0; j < n; ++j) {
+            sum += x(i, j);
         }
+        const double mean = sum / static_cast<double>(n);
+        double sq = 0.0;
+        for (Eigen::Index j = 0; j < n; ++j) {
+            const double d = x(i, j) - mean;
+            sq += d * d;
+        }
+        const double scale = std::sqrt(sq / static_cast<double>(n));
+        s.mean(i) = mean;
+        s.scale(i) = scale >= 10.0 * std::numeric_limits<double>::epsilon() ? scale : 1.0;
     }
     return s;
 }

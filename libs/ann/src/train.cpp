@@ -230,10 +230,12 @@ public:
     }
     void update(Eigen::VectorXd& theta, const Eigen::VectorXd& grad)
     {
-        ++t_;
-        const double td = static_cast<double>(t_);
-        const double lr = o_.learning_rate * std::sqrt(1.0 - std::pow(o_.beta2, td))
-            / (1.0 - std::pow(o_.beta1, td));
+        // β^t as running products rather than std::pow: the same IEEE operations on every
+        // platform (pow's last bit is the C library's business), at a relative error of about
+        // t·2⁻⁵³, i.e. < 1e−10 after a million steps.
+        beta1_t_ *= o_.beta1;
+        beta2_t_ *= o_.beta2;
+        const double lr = o_.learning_rate * std::sqrt(1.0 - beta2_t_) / (1.0 - beta1_t_);
         kernels::adam_step(theta.data(), m_.data(), v_.data(), grad.data(), theta.size(), o_.beta1,
             o_.beta2, lr, o_.epsilon);
     }
@@ -241,7 +243,7 @@ public:
 private:
     adam_options o_;
     Eigen::VectorXd m_, v_;
-    long long t_ = 0;
+    double beta1_t_ = 1.0, beta2_t_ = 1.0;
 };
 
 void check_data(const std::vector<int>& sizes, const matrix& x, const matrix& y, const char* what)
