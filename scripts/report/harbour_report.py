@@ -76,8 +76,9 @@ def chart_axes(ax):
     ax.grid(True, alpha=0.3)
 
 
-def campaign_figure(db, condition, commander, path):
-    runs = read_runs(db, "WHERE condition = ? AND commander = ?", (condition, commander))
+def campaign_figure(db, condition, commander, path, exclude=()):
+    runs = [r for r in read_runs(db, "WHERE condition = ? AND commander = ?", (condition, commander))
+            if r["run_id"] not in exclude]
     if not runs:
         return None
     fig = plt.figure(figsize=(12, 6.5))
@@ -123,36 +124,74 @@ def read_csv(path):
     return cols
 
 
-def validation_figure(train_dir, condition, path):
+def model_forward(model, x_rows):
+    """The model file's network on physical inputs (list of feature rows) → physical targets.
+    Mirrors harbour::ann::model::predict: scale, hidden layers, linear output, unscale."""
+    import numpy as np
+    net = model["network"]
+    mean_in = np.array(model["input_scaler"]["mean"])
+    scale_in = np.array(model["input_scaler"]["scale"])
+    mean_out = np.array(model["output_scaler"]["mean"])
+    scale_out = np.array(model["output_scaler"]["scale"])
+    a = ((np.array(x_rows) - mean_in) / scale_in).T
+    act = net["hidden_activation"]
+    layers = net["layers"]
+    for i, layer in enumerate(layers):
+        z = np.array(layer["weights"]) @ a + np.array(layer["bias"])[:, None]
+        if i + 1 < len(layers):
+            if act == "relu":
+                z = np.maximum(z, 0.0)
+            elif act == "tanh":
+                z = np.tanh(z)
+            elif act == "logistic":
+                z = 1.0 / (1.0 + np.exp(-z))
+        a = z
+    return (a.T * scale_out + mean_out)
+
+
+def validation_figure(train_dir, model_path, condition, path):
     """Predicted against target on the test split, and the loss curves (paper Fig. 10)."""
-    pred_path = os.path.join(train_dir, "test_predictions.csv")
+    data_path = os.path.join(train_dir, "dataset.csv")
     loss_path = os.path.join(train_dir, "loss.csv")
-    if not os.path.exists(pred_path) and not os.path.exists(loss_path):
+    if not os.path.exists(data_path) and not os.path.exists(loss_path):
         return False
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
-    if os.path.exists(pred_path):
-        p = read_csv(pred_path)
-        for ax, name, unit in ((axes[0], "rudder_deg", "°"), (axes[1], "rpm", "rpm")):
-            tk, pk = "target_" + name, "predicted_" + name
-            if tk in p and pk in p:
-                ax.scatter(p[tk], p[pk], s=3, alpha=0.4)
-                lo = min(min(p[tk]), min(p[pk]))
-                hi = max(max(p[tk]), max(p[pk]))
+    if os.path.exists(data_path) and model_path and os.path.exists(model_path):
+        with open(model_path) as f:
+            model = json.load(f)
+        d = read_csv(data_path)
+        def column(q):
+            return q["name"] if q["name"] == q["unit"] else q["name"] + "_" + q["unit"]
+
+        names = [column(q) for q in model["features"]]
+        # dataset.csv names its columns <feature>_<unit>, e.g. x_m, psi_rad.
+        test = [i for i, part in enumerate(d["part"]) if part == "test"]
+        if all(n in d for n in names) and test:
+            x = [[d[n][i] for n in names] for i in test]
+            pred = model_forward(model, x)
+            targets = [column(q) for q in model["targets"]]
+            for k, (ax, tname) in enumerate(zip(axes[:2], targets)):
+                scale = DEG if tname.endswith("_rad") else 1.0
+                unit = "°" if tname.endswith("_rad") else "rpm"
+                t = [d[tname][i] * scale for i in test]
+                pk = [v * scale for v in pred[:, k]]
+                ax.scatter(t, pk, s=3, alpha=0.4)
+                lo, hi = min(min(t), min(pk)), max(max(t), max(pk))
                 ax.plot([lo, hi], [lo, hi], "k--", lw=0.8)
-            ax.set_xlabel(f"target {name} ({unit})")
-            ax.set_ylabel(f"predicted ({unit})")
-            ax.set_title(f"test split, {condition}")
-            ax.grid(True, alpha=0.3)
+                ax.set_xlabel(f"target {tname.split('_')[0]} ({unit})")
+                ax.set_ylabel(f"predicted ({unit})")
+                ax.set_title(f"test split ({len(test)} samples), {condition}")
+                ax.grid(True, alpha=0.3)
     if os.path.exists(loss_path):
         loss = read_csv(loss_path)
         ax = axes[2]
         ep = loss.get("epoch", [])
-        for key, label in (("train_loss", "training"), ("validation_loss", "validation"),
-                           ("val_loss", "validation")):
+        for key, label in (("train_loss", "training loss (sklearn's loss_)"),
+                           ("validation_mse", "validation MSE")):
             if key in loss and loss[key]:
                 ax.semilogy(ep, loss[key], label=label)
         ax.set_xlabel("epoch")
-        ax.set_ylabel("loss (standardised MSE)")
+        ax.set_ylabel("standardised")
         ax.set_title("model loss")
         ax.legend()
         ax.grid(True, alpha=0.3)
@@ -167,13 +206,17 @@ def grid_figure(train_dir, condition, path):
     if not os.path.exists(grid_path):
         return False
     g = read_csv(grid_path)
-    key = next((k for k in ("validation_mse", "test_mse", "val_mse") if k in g), None)
-    if key is None or "activation" not in g:
+    key = "validation_mse"
+    if key not in g or "activation" not in g:
         return False
     fig, ax = plt.subplots(figsize=(12, 4))
     labels = [f"{a[:4]} {int(l)}×{int(w)}" for a, l, w in zip(g["activation"], g["layers"],
                                                                 g["width"])]
-    ax.bar(range(len(labels)), g[key], label=key)
+    colors = ["C2" if sel == 1 else ("C1" if pc == 1 else "C0")
+              for sel, pc in zip(g.get("selected", [0] * len(labels)),
+                                 g.get("paper_choice", [0] * len(labels)))]
+    ax.bar(range(len(labels)), g[key], color=colors, label=key + " (green: selected, orange: "
+           "paper's training-error choice)")
     if "train_mse" in g:
         ax.plot(range(len(labels)), g["train_mse"], "r.", label="train_mse")
     ax.set_yscale("log")
@@ -202,7 +245,7 @@ def prediction_figure(db, case, path):
     ax.legend(loc="upper left", fontsize=8)
     verdict = "docked" if case.get("docked") else "not docked"
     ax.set_title(f"{case['name']}: from ψ0 = {run['psi0'] * DEG:+.1f}°, {verdict} "
-                 f"at {case.get('time_s', float('nan')):.1f} s")
+                 f"at {(case.get('time_s') or float('nan')):.1f} s")
     specs = (("u", "u (m/s)"), ("psi_deg", "ψ (°)"), ("rudder_deg", "δ (°)"), ("rpm", "rpm"))
     for i, (k, label) in enumerate(specs):
         a = fig.add_subplot(4, 2, 2 * (i + 1))
@@ -223,6 +266,8 @@ def main():
     ap.add_argument("--db", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--train-dir", action="append", default=[], metavar="CONDITION=DIR")
+    ap.add_argument("--model", action="append", default=[], metavar="CONDITION=FILE")
+    ap.add_argument("--grid-dir", action="append", default=[], metavar="CONDITION=DIR")
     ap.add_argument("--predictions")
     ap.add_argument("--title", default="harbour demo report")
     ap.add_argument("--commander", default="pilot", help="commander of the campaign runs")
@@ -232,10 +277,28 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     db = sqlite3.connect(f"file:{a.db}?mode=ro", uri=True)
     sections = []
+    cases = []
+    if a.predictions:
+        with open(a.predictions) as f:
+            cases = json.load(f)
+    reference_ids = {c["reference_run_id"] for c in cases if c.get("reference_run_id")}
+
+    def pairs(specs, flag):
+        out = {}
+        for spec in specs:
+            if "=" not in spec:
+                fail(f"{flag} {spec}: expected CONDITION=PATH")
+            k, v = spec.split("=", 1)
+            out[k] = v
+        return out
+
+    models = pairs(a.model, "--model")
+    grids = pairs(a.grid_dir, "--grid-dir")
 
     for condition in ("calm", "waves"):
         name = f"campaign_{condition}.png"
-        runs = campaign_figure(db, condition, a.commander, os.path.join(a.out, name))
+        runs = campaign_figure(db, condition, a.commander, os.path.join(a.out, name),
+                               reference_ids)
         if runs:
             rows = "".join(
                 f"<tr><td>{r['run_id']}</td><td>{r['psi0'] * DEG:+.1f}</td><td>{r['outcome']}</td>"
@@ -245,10 +308,7 @@ def main():
                 f"<img src='{name}'><table><tr><th>run</th><th>ψ0 (°)</th><th>outcome</th>"
                 f"<th>time (s)</th></tr>{rows}</table>")
 
-    for spec in a.train_dir:
-        if "=" not in spec:
-            fail(f"--train-dir {spec}: expected CONDITION=DIR")
-        condition, d = spec.split("=", 1)
+    for condition, d in pairs(a.train_dir, "--train-dir").items():
         metrics_html = ""
         mpath = os.path.join(d, "metrics.json")
         if os.path.exists(mpath):
@@ -257,15 +317,14 @@ def main():
         v = f"validation_{condition}.png"
         g = f"grid_{condition}.png"
         parts = [f"<h2>Training, {condition}</h2>", metrics_html]
-        if validation_figure(d, condition, os.path.join(a.out, v)):
+        if validation_figure(d, models.get(condition), condition, os.path.join(a.out, v)):
             parts.append(f"<img src='{v}'>")
-        if grid_figure(d, condition, os.path.join(a.out, g)):
-            parts.append(f"<img src='{g}'>")
+        if condition in grids and grid_figure(grids[condition], condition, os.path.join(a.out, g)):
+            parts.append(f"<h3>Grid search on the {condition} runs (paper Fig. 9)</h3>"
+                         f"<img src='{g}'>")
         sections.append("".join(parts))
 
-    if a.predictions:
-        with open(a.predictions) as f:
-            cases = json.load(f)
+    if cases:
         rows = []
         imgs = []
         for i, case in enumerate(cases):
@@ -274,8 +333,8 @@ def main():
             imgs.append(f"<img src='{name}'>")
             e = case.get("error", {})
             rows.append(
-                f"<tr><td>{html.escape(case['name'])}</td><td>{html.escape(case.get('initial_text', ''))}</td>"
-                f"<td>{'yes' if case.get('docked') else 'no'}</td><td>{case.get('time_s', float('nan')):.1f}</td>"
+                f"<tr><td>{html.escape(case['name'])}{'' if case.get('paper_case', True) else ' (beyond the paper)'}</td><td>{html.escape(case.get('initial_text', ''))}</td>"
+                f"<td>{'yes' if case.get('docked') else 'no'}</td><td>{(case.get('time_s') or float('nan')):.1f}</td>"
                 f"<td>{e.get('x', float('nan')):+.2f}</td><td>{e.get('y', float('nan')):+.2f}</td>"
                 f"<td>{e.get('psi_deg', float('nan')):+.2f}</td></tr>")
         sections.append(

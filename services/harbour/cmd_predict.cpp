@@ -170,7 +170,8 @@ predict_options parse_options(int argc, char** argv)
 }
 
 // A network knows only the region its training data covered: warn (not refuse) when the target
-// or the initial pose lies more than 3 standard deviations of the training inputs away.
+// pose lies more than 3 standard deviations of the training inputs away. (Initial headings are
+// not checked this way: the campaigns' ±90° starts are themselves 3σ from the mean heading.)
 void warn_outside_training(const harbour::ann::model& m, const predict_options& o)
 {
     harbour::ann::feature_set fs_kind;
@@ -217,7 +218,6 @@ void warn_outside_training(const harbour::ann::model& m, const predict_options& 
             }
         }
     }
-    check("initial state", o.initial);
 }
 
 int run_predict(int argc, char** argv)
