@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
-# The README's main command: set-up, build, then the main job.
+# The README's main command: set-up, build, then `harbour demo` — the whole paper in one go
+# (campaigns in calm water and waves, training, Table 4 predictions, report). Output in DIR
+# (default out/): harbour.db, models/, train/, predictions.json, report/index.html.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
-out=${1:-out}
-mkdir -p "$out"
-./build/release/bin/harbour simulate --initial 0,0,0 --rudder-deg 0 --rpm 600 --duration 200 \
-  --out "$out/simulate.csv"
-echo "demo: open-loop run of 200 s at 600 rpm written to $out/simulate.csv"
+./build/release/bin/harbour demo --out "${1:-out}"
