@@ -177,8 +177,8 @@ train_config parse_options(int argc, char** argv)
     c.split.seed = static_cast<std::uint64_t>(seed);
     c.train.seed = static_cast<std::uint64_t>(seed);
     if (args.count("split-seed")) {
-        c.split.seed = static_cast<std::uint64_t>(hc::parse_integer(
-            flag_value(args, "split-seed"), "--split-seed", 0, std::numeric_limits<long long>::max()));
+        c.split.seed = static_cast<std::uint64_t>(hc::parse_integer(flag_value(args, "split-seed"),
+            "--split-seed", 0, std::numeric_limits<long long>::max()));
     }
     c.train.epochs
         = static_cast<int>(hc::parse_integer(flag_value(args, "epochs"), "--epochs", 1, 10000000));
@@ -411,6 +411,10 @@ private:
     std::thread thread_;
 };
 
+struct file_closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
 json number_or_null(double v)
 {
     return std::isfinite(v) ? json(v) : json(nullptr);
@@ -494,7 +498,7 @@ void write_text(const std::filesystem::path& path, const std::string& text)
 
 void write_loss_csv(const std::filesystem::path& path, const ann::train_result& r)
 {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+    std::unique_ptr<std::FILE, file_closer> f(std::fopen(path.c_str(), "w"));
     if (!f) {
         throw input_error("cannot write " + path.string());
     }
@@ -511,7 +515,7 @@ void write_loss_csv(const std::filesystem::path& path, const ann::train_result& 
 void write_grid_csv(const std::filesystem::path& path, const std::vector<ann::evaluation>& all,
     std::size_t chosen, std::size_t paper)
 {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+    std::unique_ptr<std::FILE, file_closer> f(std::fopen(path.c_str(), "w"));
     if (!f) {
         throw input_error("cannot write " + path.string());
     }

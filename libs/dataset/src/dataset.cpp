@@ -22,6 +22,10 @@ using json = nlohmann::json;
 // the network's initial weights (which use the seed itself).
 constexpr std::uint64_t split_stream = 0x9E3779B97F4A7C15ull;
 
+struct file_closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
 std::size_t ceil_count(double fraction, std::size_t n)
 {
     // The 1e-12 guards against 0.25·n landing a hair above an integer by rounding.
@@ -306,7 +310,7 @@ json split_json(const samples& s, const split& sp)
 
 void write_csv(const std::string& path, const samples& s, const split& sp)
 {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+    std::unique_ptr<std::FILE, file_closer> f(std::fopen(path.c_str(), "w"));
     if (!f) {
         throw common::input_error("cannot write " + path);
     }
