@@ -77,13 +77,14 @@ public:
 
     // Every endpoint the session talks to is matched: plant and logger read RunControl,
     // commander and logger read DockingGoal, plant and commander write RunEvents. In waves the
-    // wave provider reads RunControl and writes RunEvents as well.
-    bool discovered(bool with_waves) const
+    // wave provider reads RunControl and writes RunEvents as well. Without the logger: all but
+    // the logger's readers.
+    bool discovered(bool with_waves, bool with_logger) const
     {
-        const std::uint32_t n = with_waves ? 3 : 2;
+        const std::uint32_t n = (with_waves ? 2 : 1) + (with_logger ? 1 : 0);
         return w_control_.publication_matched().current_count >= n
-            && w_goal_.publication_matched().current_count >= 2
-            && r_event_.subscription_matched().current_count >= n;
+            && w_goal_.publication_matched().current_count >= (with_logger ? 2u : 1u)
+            && r_event_.subscription_matched().current_count >= (with_waves ? 3u : 2u);
     }
 
     void start(const run_spec& s, const std::string& vessel, const std::string& commander,
@@ -175,12 +176,15 @@ std::string dead_child(launch::process_group& g)
 }
 
 // Polls the log (read-only; WAL lets us read while the logger writes) until `run_id` has state
-// `last_step` committed, the timeout passes, or the logger is gone.
+// `last_step` committed, `timeout` passes without the committed step advancing, or the logger is
+// gone. Progress restarts the clock: a logger behind on a loaded machine (it runs niced) is slow,
+// not lost.
 bool wait_logged(const std::string& db, std::uint32_t run_id, std::int64_t last_step,
     std::chrono::milliseconds timeout, launch::process& logger)
 {
-    const auto deadline = steady::now() + timeout;
+    auto deadline = steady::now() + timeout;
     std::optional<logstore::reader> log;
+    std::optional<std::int64_t> seen;
     for (;;) {
         try {
             if (!log) {
@@ -189,6 +193,10 @@ bool wait_logged(const std::string& db, std::uint32_t run_id, std::int64_t last_
             const auto got = log->last_state_step(run_id);
             if (got && *got >= last_step) {
                 return true;
+            }
+            if (got && (!seen || *got > *seen)) {
+                seen = got;
+                deadline = steady::now() + timeout;
             }
         } catch (const logstore::bad_database&) {
             // The logger creates the file and its schema on start; not there yet.
@@ -277,12 +285,6 @@ cosim_session::cosim_session(session_options options)
         a.insert(a.end(), extra.begin(), extra.end());
         return a;
     };
-    // The logger first, so it is there before the first sample; the plant waits for two
-    // ShipState readers (commander and logger, three with the wave provider) before it publishes
-    // step 0 of a lockstep run.
-    s.logger = &s.children.start({"logger", launch::resolve_executable("harbour-logger", bin),
-                                     common_args({"--db", o.db}), env},
-        sink);
     s.plant = &s.children.start(
         {"plant", launch::resolve_executable("harbour-plant", bin),
             common_args({"--min-state-readers", o.with_waves ? "3" : "2"}), env},
@@ -301,24 +303,48 @@ cosim_session::cosim_session(session_options options)
         s.wave = &s.children.start(
             {"wave", launch::resolve_executable("harbour-wave", bin), common_args({}), env}, sink);
     }
-
     s.b = std::make_unique<bus>(o.domain);
     const auto t_start = steady::now();
     const auto deadline = t_start + 15s;
-    while (!s.b->discovered(o.with_waves)) {
-        if (const auto dead = dead_child(s.children); !dead.empty()) {
-            throw std::runtime_error(dead + " exited before discovery");
+    auto await_discovery = [&](bool with_logger, const std::string& who) {
+        while (!s.b->discovered(o.with_waves, with_logger)) {
+            if (const auto dead = dead_child(s.children); !dead.empty()) {
+                throw std::runtime_error(dead + " exited before discovery");
+            }
+            if (interrupted.load() != 0) {
+                throw std::runtime_error("interrupted");
+            }
+            if (steady::now() >= deadline) {
+                throw std::runtime_error(
+                    who + " not all discovered within 15 s on domain " + domain);
+            }
+            std::this_thread::sleep_for(5ms);
         }
-        if (interrupted.load() != 0) {
-            throw std::runtime_error("interrupted");
-        }
-        if (steady::now() >= deadline) {
-            throw std::runtime_error(std::string("plant, ") + o.commander + ", logger"
-                + (o.with_waves ? " and wave provider" : "")
-                + " not all discovered within 15 s on domain " + domain);
-        }
-        std::this_thread::sleep_for(5ms);
-    }
+    };
+    const std::string peers
+        = "plant, " + o.commander + (o.with_waves ? ", wave provider" : std::string());
+    await_discovery(false, peers);
+    // Our endpoints see them; give them a moment to match each other before the logger comes.
+    std::this_thread::sleep_for(100ms);
+
+    // The logger last. Cyclone sends a sample to its matched readers in the order they were
+    // matched, so a logger that appears after plant, commander and wave provider have matched
+    // each other gets its copy of every ShipState, ShipCommand and WaveForce after the copies on
+    // the step's critical path (bench/cosim measured lockstep ~1.5x faster than logger-first).
+    // Nothing is lost: the plant publishes step 0 only once its ShipState has two readers
+    // (commander and logger, three with the wave provider), and the wait below covers the
+    // logger's other readers.
+    //
+    // It also runs at nice 10 and takes from its readers every 5 ms rather than at every sample:
+    // on two cores its wake-ups otherwise take turns from the plant, commander and wave provider
+    // while the step waits on them (bench/waves/campaign_ratio.sh: waves 104 -> 88 us per step).
+    // Its readers keep every sample (reliable, KEEP_ALL); a logger that falls behind makes the
+    // writers wait (Cyclone's writer history watermarks), it never drops a sample.
+    launch::process_spec logger_spec{"logger", launch::resolve_executable("harbour-logger", bin),
+        common_args({"--db", o.db, "--drain-ms", "5"}), env};
+    logger_spec.nice = 10;
+    s.logger = &s.children.start(std::move(logger_spec), sink);
+    await_discovery(true, peers + " and logger");
     // Our endpoints see everyone; give the children a moment to finish matching each other
     // (the logger's ShipCommand reader with the commander's writer is invisible from here).
     std::this_thread::sleep_for(300ms);
@@ -413,7 +439,7 @@ run_result cosim_session::run(const run_spec& spec)
         const std::int64_t last = e->step + (by_commander && e->step >= 0 ? 1 : 0);
         if (!wait_logged(s.o.db, spec.run_id, last, 3s, *s.logger)) {
             std::fprintf(stderr,
-                "harbour: run %u: the logger has not committed state %lld within 3 s\n",
+                "harbour: run %u: the logger has not committed state %lld (no progress for 3 s)\n",
                 spec.run_id, static_cast<long long>(last));
         }
         r.ended_by_event = true;

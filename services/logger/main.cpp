@@ -22,7 +22,10 @@ int main(int argc, char** argv)
         options.add_options()("db", "log database file (SQLite, WAL; created when missing)",
             cxxopts::value<std::string>())("batch-ms",
             "commit at least every this many milliseconds of wall time (ms)",
-            cxxopts::value<std::string>()->default_value("100"));
+            cxxopts::value<std::string>()->default_value("100"))("drain-ms",
+            "take from the readers at most every this many milliseconds; samples wait in the "
+            "readers meanwhile, none is lost (ms; 0: at every wake-up)",
+            cxxopts::value<std::string>()->default_value("5"));
         const auto result = options.parse(argc, argv);
         if (result.count("help") != 0) {
             std::printf("%s\n", options.help().c_str());
@@ -45,6 +48,8 @@ int main(int argc, char** argv)
         opt.db_path = result["db"].as<std::string>();
         opt.batching.batch_interval = std::chrono::milliseconds(harbour::common::parse_integer(
             result["batch-ms"].as<std::string>(), "--batch-ms", 1, 60'000));
+        opt.drain_interval = std::chrono::milliseconds(harbour::common::parse_integer(
+            result["drain-ms"].as<std::string>(), "--drain-ms", 0, 1'000));
         harbour::node::setup_logging("logger", flags.log_level);
 
         harbour::dds::shutdown_signals signals;

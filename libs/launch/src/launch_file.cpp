@@ -173,6 +173,13 @@ launch_file parse_launch_file(
                     }
                     spec.args.push_back(expand(s->get(), line_of(item), where));
                 }
+            } else if (key == "nice") {
+                const auto* n = v.as_integer();
+                if (!n || n->get() < 0 || n->get() > 19) {
+                    throw common::config_error(
+                        name, line_of(v), where, "must be an integer in 0..19");
+                }
+                spec.nice = static_cast<int>(n->get());
             } else if (key == "env") {
                 const auto* e = v.as_table();
                 if (!e) {
@@ -182,8 +189,8 @@ launch_file parse_launch_file(
                     spec.env.push_back(std::move(kv));
                 }
             } else {
-                throw common::config_error(
-                    name, line_of(v), where, "unknown key (expected name, executable, args, env)");
+                throw common::config_error(name, line_of(v), where,
+                    "unknown key (expected name, executable, args, env, nice)");
             }
         }
         if (!have_name) {

@@ -261,6 +261,11 @@ process::process(const process_spec& spec, line_sink sink)
     }
     envp.push_back(nullptr);
 
+    if (spec.nice < 0 || spec.nice > 19) {
+        throw launch_error("cannot start " + spec.name + ": nice " + std::to_string(spec.nice)
+            + " is outside 0..19");
+    }
+    const int spec_nice = spec.nice;
     pipe_pair out, err, exec_report;
     const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
@@ -276,6 +281,11 @@ process::process(const process_spec& spec, line_sink sink)
         // Its own process group: a terminal's Ctrl-C reaches only the launcher, which stops the
         // children in order.
         ::setpgid(0, 0);
+        if (spec_nice != 0) {
+            // Best effort: a lower priority is always allowed; failure leaves the child as is.
+            errno = 0;
+            [[maybe_unused]] const int n = ::nice(spec_nice);
+        }
         sigset_t none;
         sigemptyset(&none);
         ::sigprocmask(SIG_SETMASK, &none, nullptr);

@@ -9,6 +9,7 @@
 #include <bit>
 #include <map>
 #include <set>
+#include <thread>
 
 namespace harbour::logger {
 
@@ -284,6 +285,7 @@ void logger_node::run()
     // The writer commits on its own clock; wake at least that often to honour it when quiet.
     const auto tick = std::min<std::chrono::nanoseconds>(
         m.opt.batching.batch_interval, std::chrono::milliseconds(100));
+    auto last_drain = std::chrono::steady_clock::now();
     while (!m.stop_requested.load()) {
         for (dds_attach_t t : m.ws.wait(tick)) {
             if (t == token_guard) {
@@ -291,6 +293,13 @@ void logger_node::run()
                 m.stop_requested = true;
             }
         }
+        // Let samples gather for the rest of the interval (see logger_options::drain_interval);
+        // a stop request is answered at once.
+        const auto due = last_drain + m.opt.drain_interval;
+        if (!m.stop_requested.load() && std::chrono::steady_clock::now() < due) {
+            std::this_thread::sleep_until(due);
+        }
+        last_drain = std::chrono::steady_clock::now();
         m.drain();
         m.writer.poll();
         m.report_gaps();

@@ -468,8 +468,33 @@ struct plant_node::impl {
     // This plant sees its own side of the match only; the other side completes within
     // milliseconds of it on loopback, so a process is trusted once it has been seen with both
     // endpoints for first_contact_settle (once per process, not per run).
+    //
+    // Contacts are noted whenever a match changes, not only once a START is waiting, so the
+    // settle time runs out while the launcher is still discovering: the first run of a campaign
+    // does not pay it (it did: 0.25 s in calm, and 0.5 s in waves, where the provider was only
+    // looked at once the commander had settled).
+    void note_contacts()
+    {
+        const auto readers = w_state.matched_reader_participants();
+        const auto now = steady::now();
+        const auto note = [&](const std::vector<dds_guid_t>& writers) {
+            for (const auto& p : writers) {
+                const bool reads_state = std::any_of(readers.begin(), readers.end(),
+                    [&](const dds_guid_t& q) { return dds::same_guid(p, q); });
+                const bool known = std::any_of(first_contact.begin(), first_contact.end(),
+                    [&](const auto& c) { return dds::same_guid(c.first, p); });
+                if (reads_state && !known) {
+                    first_contact.emplace_back(p, now);
+                }
+            }
+        };
+        note(r_command.matched_writer_participants());
+        note(r_wave.matched_writer_participants());
+    }
+
     bool participants_ready(const vessel& v)
     {
+        note_contacts();
         const auto readers = w_state.matched_reader_participants();
         if (readers.size() < opt.min_state_readers) {
             return false;
@@ -485,24 +510,15 @@ struct plant_node::impl {
                     return now - since >= first_contact_settle;
                 }
             }
-            first_contact.emplace_back(p, now);
             return false;
         };
         const auto commanders = r_command.matched_writer_participants();
-        // Every candidate is looked at (no short cut), so each one's first contact is noted.
-        bool commander = false;
-        for (const auto& p : commanders) {
-            commander |= settled(p);
-        }
-        if (!commander) {
+        if (std::none_of(commanders.begin(), commanders.end(), settled)) {
             return false;
         }
         if (v.waves) {
-            bool provider = false;
-            for (const auto& p : r_wave.matched_writer_participants()) {
-                provider |= settled(p);
-            }
-            if (!provider) {
+            const auto providers = r_wave.matched_writer_participants();
+            if (std::none_of(providers.begin(), providers.end(), settled)) {
                 return false;
             }
         }
@@ -932,6 +948,7 @@ struct plant_node::impl {
                                         const dds_sample_info_t&) { on_control(rc); });
             }
             if (matched) {
+                note_contacts();
                 for (auto& v : vessels) {
                     if (v->ph == phase::discovering) {
                         try_begin(*v);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
@@ -86,6 +88,28 @@ TEST(process, environment_additions_reach_the_child_and_override)
     const char* home = std::getenv("HOME");
     ASSERT_EQ(c.lines.size(), 1u);
     EXPECT_EQ(c.lines[0], std::string("env|out|child/b/") + (home ? home : ""));
+}
+
+TEST(process, nice_lowers_the_childs_priority_and_is_checked)
+{
+    errno = 0;
+    const int ours = ::getpriority(PRIO_PROCESS, 0);
+    ASSERT_EQ(errno, 0);
+    captured c;
+    {
+        auto spec = sh("nice", "nice");
+        spec.nice = 7;
+        hl::process p(spec, c.sink());
+        EXPECT_TRUE(p.wait().success());
+    }
+    ASSERT_EQ(c.lines.size(), 1u);
+    // The kernel caps nice at 19.
+    EXPECT_EQ(c.lines[0], "nice|out|" + std::to_string(std::min(ours + 7, 19)));
+    auto bad = sh("bad", "true");
+    bad.nice = 20;
+    EXPECT_THROW(hl::process(bad, c.sink()), hl::launch_error);
+    bad.nice = -1;
+    EXPECT_THROW(hl::process(bad, c.sink()), hl::launch_error);
 }
 
 TEST(process, a_missing_executable_fails_at_start)
@@ -193,6 +217,7 @@ args = ["--db", "${env:HARBOUR_LAUNCH_TEST_DB}", "--bin", "${bin}"]
 name = "plant"
 executable = "/usr/bin/env"
 env = { ONLY_PLANT = "p" }
+nice = 5
 )",
         "t.toml", "/bin");
     ASSERT_EQ(lf.processes.size(), 2u);
@@ -206,6 +231,8 @@ env = { ONLY_PLANT = "p" }
     EXPECT_EQ(b.executable, "/usr/bin/env");
     ASSERT_EQ(b.env.size(), 2u);
     EXPECT_EQ(b.env[1].first, "ONLY_PLANT");
+    EXPECT_EQ(a.nice, 0);
+    EXPECT_EQ(b.nice, 5);
 }
 
 void expect_config_error(const std::string& text, const std::string& needle)
@@ -235,6 +262,8 @@ TEST(launch_file, mistakes_name_the_line_and_key)
         "[env]\nX = 1\n[[process]]\nname=\"a\"\nexecutable=\"sh\"\n", "env.X: must be a string");
     expect_config_error("title = \"x\"\n", "bad.toml:1: title: unknown key");
     expect_config_error("[env]\n", "no [[process]]");
+    expect_config_error("[[process]]\nname = \"a\"\nexecutable = \"sh\"\nnice = 25\n",
+        "bad.toml:4: process[0].nice: must be an integer in 0..19");
     expect_config_error("[[process]\n", "bad.toml:1");
 }
 

@@ -9,6 +9,7 @@
 //   executable = "harbour-plant"            # required: a bare name is a sibling of `harbour`
 //   args = ["--domain", "42"]               # optional, strings
 //   env = { HARBOUR_X = "1" }               # optional, added after [env]
+//   nice = 10                               # optional, 0..19: lower CPU priority (a logger)
 //
 // Strings may use ${bin} (the directory of the running harbour), ${share:RELATIVE} (a file
 // shipped under deploy/, found as the ship files are, or $HARBOUR_SHARE_DIR), ${env:NAME} (our

@@ -36,6 +36,10 @@ struct process_spec {
     std::string executable; // path; a bare name is looked up in PATH
     std::vector<std::string> args; // after argv[0]
     std::vector<std::pair<std::string, std::string>> env; // added to (or replacing in) ours
+    // Added to the child's nice value before exec (0..19; positive: lower CPU priority). For a
+    // process off the critical path, such as the logger of a lockstep campaign, so that on a
+    // machine with few cores it yields to the processes the next step waits for.
+    int nice = 0;
 };
 
 // How a child ended.

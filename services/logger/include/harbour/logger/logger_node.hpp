@@ -7,6 +7,7 @@
 #include "harbour/dds/dds.hpp"
 #include "harbour/logstore/writer.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -18,6 +19,12 @@ struct logger_options {
     std::string vessel; // record only this vessel id; empty: every vessel
     std::string db_path; // the log database (created when missing)
     logstore::writer_options batching{};
+    // Least wall time between two takes from the readers. The readers keep every sample
+    // (reliable, KEEP_ALL), so waiting loses nothing; it turns one wake-up per sample into one per
+    // interval, which leaves the CPU to the processes on a lockstep step's critical path (on two
+    // cores the logger's wake-ups cost plant, commander and wave provider their turn). 0: take
+    // at every wake-up.
+    std::chrono::microseconds drain_interval{std::chrono::milliseconds(5)};
 };
 
 // What a user of the logger cares about; summary() prints them on one line.
