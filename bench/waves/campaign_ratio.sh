@@ -2,7 +2,9 @@
 # Waves campaign against calm campaign wall time (issue 4 bar: waves ≤ 2× calm), interleaved so
 # machine load hits both alike.
 #
-#   bench/waves/campaign_ratio.sh [BUILD_DIR] [ROUNDS]
+#   bench/waves/campaign_ratio.sh [BUILD_DIR] [ROUNDS] [CAMPAIGN FLAGS...]
+#
+# Extra flags go to both campaigns, e.g. `--pin off` to leave CPU placement to the scheduler.
 #
 # Per round: `harbour campaign --conditions calm` then `--conditions waves` (13 headings of the
 # paper's Table 3, lockstep, logger + plant + pilot [+ harbour-wave] as processes, domain 105),
@@ -15,6 +17,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$root/build/release}
 rounds=${2:-5}
+shift $(($# < 2 ? $# : 2))
+extra=("$@")
 bin=$build/bin
 for exe in harbour harbour-plant harbour-pilot harbour-logger harbour-wave; do
   [[ -x $bin/$exe ]] || { echo "campaign_ratio: $bin/$exe missing (build it first)" >&2; exit 2; }
@@ -27,7 +31,7 @@ median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+
 run() { # condition round → "wall_s steps total_s"
   local out=$tmp/$1-$2.txt t0 t1
   t0=$(date +%s.%N)
-  if ! "$bin/harbour" campaign --db "$tmp/$1-$2.db" --conditions "$1" --domain 105 --quiet >"$out" 2>&1; then
+  if ! "$bin/harbour" campaign --db "$tmp/$1-$2.db" --conditions "$1" --domain 105 --quiet "${extra[@]}" >"$out" 2>&1; then
     echo "campaign_ratio: $1 campaign failed:" >&2; cat "$out" >&2; exit 1
   fi
   t1=$(date +%s.%N)

@@ -14,6 +14,7 @@
 #include "harbour/dds/dds.hpp"
 #include "harbour/dynamics/ship.hpp"
 #include "harbour/guidance/docking.hpp"
+#include "harbour/launch/placement.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
 #include "harbour/scenario/scenario.hpp"
@@ -63,6 +64,7 @@ struct campaign_options {
     std::string config; // ship file passed to plant and pilot
     std::uint64_t seed = 1;
     bool quiet_children = false;
+    std::string pin = "auto";
 };
 
 // "-90:90:15" (first:last:step, last included when hit) or "10,-20,35.5" (degrees).
@@ -144,11 +146,13 @@ campaign_options parse_options(int argc, char** argv)
         "120 lockstep, time-limit/warp + 10 realtime)",
         cxxopts::value<std::string>())("config", "ship file (TOML) for plant and pilot",
         cxxopts::value<std::string>()->default_value(""))("seed",
-        "seed of the runs (-; default: the scenario's)", cxxopts::value<std::string>())(
-        "log-level",
-        "children's log level (trace .. off)",
+        "seed of the runs (-; default: the scenario's)",
+        cxxopts::value<std::string>())("log-level", "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("h,help", "this help");
+        "quiet", "do not re-print the children's output")("pin",
+        "CPU placement of the children: auto (pin plant with the process it waits on when "
+        "exactly 2 CPUs are ours) or off",
+        cxxopts::value<std::string>()->default_value("auto"))("h,help", "this help");
     cxxopts::ParseResult args;
     try {
         args = opts.parse(argc, argv);
@@ -252,10 +256,10 @@ campaign_options parse_options(int argc, char** argv)
     if (!o.config.empty()) {
         o.config = fs::absolute(o.config).string();
     }
-    o.seed = args.count("seed") ? static_cast<std::uint64_t>(harbour::common::parse_integer(
-                 args["seed"].as<std::string>(), "--seed", 0,
-                 std::numeric_limits<long long>::max()))
-                                : o.sc.seed;
+    o.seed = args.count("seed")
+        ? static_cast<std::uint64_t>(harbour::common::parse_integer(
+            args["seed"].as<std::string>(), "--seed", 0, std::numeric_limits<long long>::max()))
+        : o.sc.seed;
     // The wave parameters travel with λ in metres, which needs the ship's length.
     const auto ship = o.config.empty() ? harbour::dynamics::ship_params{}
                                        : harbour::config::load_ship_file(o.config);
@@ -266,13 +270,15 @@ campaign_options parse_options(int argc, char** argv)
     }
     o.log_level = args["log-level"].as<std::string>();
     o.quiet_children = args.count("quiet") != 0;
+    o.pin = args["pin"].as<std::string>();
+    (void)harbour::launch::place_cosim(o.pin, false, {}); // checks the value before any start
     return o;
 }
 
 void print_table(const std::vector<run_row>& rows)
 {
     std::printf("\n%6s %-5s %9s  %-8s %9s %9s %9s %10s %7s %5s\n", "run", "cond", "heading",
-                "outcome", "sim_t_s", "err_x_m", "err_y_m", "err_psi_deg", "steps", "gaps");
+        "outcome", "sim_t_s", "err_x_m", "err_y_m", "err_psi_deg", "steps", "gaps");
     for (const auto& row : rows) {
         const auto& r = row.run;
         const std::string steps = row.steps ? std::to_string(*row.steps) : "-";
@@ -280,12 +286,12 @@ void print_table(const std::vector<run_row>& rows)
         const char* cond = harbour::scenario::name_of(row.condition).data();
         if (r.outcome == "-" || std::isnan(r.t_s)) {
             std::printf("%6u %-5s %9.1f  %-8s %9s %9s %9s %10s %7s %5s\n", r.run_id, cond,
-                        row.heading_deg, r.outcome.c_str(), "-", "-", "-", "-", steps.c_str(),
-                        gaps.c_str());
+                row.heading_deg, r.outcome.c_str(), "-", "-", "-", "-", steps.c_str(),
+                gaps.c_str());
         } else {
             std::printf("%6u %-5s %9.1f  %-8s %9.1f %+9.3f %+9.3f %+10.3f %7s %5s\n", r.run_id,
-                        cond, row.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
-                        r.err.psi_rad / deg, steps.c_str(), gaps.c_str());
+                cond, row.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
+                r.err.psi_rad / deg, steps.c_str(), gaps.c_str());
         }
     }
 }
@@ -316,15 +322,15 @@ int run_campaign(int argc, char** argv)
     so.log_level = o.log_level;
     so.config = o.config;
     so.quiet_children = o.quiet_children;
-    so.with_waves = std::find(o.conditions.begin(), o.conditions.end(),
-                              harbour::scenario::condition::waves)
+    so.pin = o.pin;
+    so.with_waves
+        = std::find(o.conditions.begin(), o.conditions.end(), harbour::scenario::condition::waves)
         != o.conditions.end();
     harbour::cli::cosim_session session(so);
     std::fprintf(stdout, "campaign: %zu runs (%s), %s, domain %d, log %s (from run %u); %s\n",
-                 plan.size(), o.sc.name.c_str(),
-                 o.realtime ? ("realtime ×" + std::to_string(o.warp)).c_str() : "lockstep",
-                 session.options().domain, o.db.c_str(), next_run,
-                 session.describe_children().c_str());
+        plan.size(), o.sc.name.c_str(),
+        o.realtime ? ("realtime ×" + std::to_string(o.warp)).c_str() : "lockstep",
+        session.options().domain, o.db.c_str(), next_run, session.describe_children().c_str());
     std::fflush(stdout);
 
     const auto t_runs = steady::now();
@@ -363,15 +369,14 @@ int run_campaign(int argc, char** argv)
         }
         if (std::isnan(r.t_s)) {
             std::printf("run %u  %-5s heading %+7.1f°: %s (%s)\n", r.run_id,
-                        harbour::scenario::name_of(row.condition).data(), row.heading_deg,
-                        r.outcome.c_str(), r.reason.c_str());
+                harbour::scenario::name_of(row.condition).data(), row.heading_deg,
+                r.outcome.c_str(), r.reason.c_str());
         } else {
             std::printf("run %u  %-5s heading %+7.1f°: %-7s t = %6.1f s  error x %+6.2f m  y "
                         "%+6.2f m  ψ %+6.2f°  (%.2f s wall)%s%s\n",
-                        r.run_id, harbour::scenario::name_of(row.condition).data(),
-                        row.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
-                        r.err.psi_rad / deg, r.wall_s, r.reason.empty() ? "" : "  ",
-                        r.reason.c_str());
+                r.run_id, harbour::scenario::name_of(row.condition).data(), row.heading_deg,
+                r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m, r.err.psi_rad / deg, r.wall_s,
+                r.reason.empty() ? "" : "  ", r.reason.c_str());
         }
         std::fflush(stdout);
     }
@@ -404,8 +409,8 @@ int run_campaign(int argc, char** argv)
         docked += row.run.outcome == "DOCKED" ? 1 : 0;
     }
     std::printf("\n%zu of %zu docked; discovery %.2f s, runs %.2f s wall; log %s%s\n", docked,
-                results.size(), session.discovery_seconds(), runs_s, o.db.c_str(),
-                log_ok ? "" : " (INCOMPLETE: see gaps/steps)");
+        results.size(), session.discovery_seconds(), runs_s, o.db.c_str(),
+        log_ok ? "" : " (INCOMPLETE: see gaps/steps)");
     if (!stop_reason.empty()) {
         std::printf("campaign stopped early: %s\n", stop_reason.c_str());
     }

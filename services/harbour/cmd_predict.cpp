@@ -11,6 +11,7 @@
 #include "harbour/common/parse.hpp"
 #include "harbour/config/ship_file.hpp"
 #include "harbour/dynamics/parse_state.hpp"
+#include "harbour/launch/placement.hpp"
 #include "harbour/logstore/reader.hpp"
 #include "harbour/scenario/scenario.hpp"
 
@@ -44,6 +45,7 @@ struct predict_options {
     std::string config;
     std::string log_level = "warn";
     bool quiet = false;
+    std::string pin = "auto";
     harbour::scenario::scenario sc;
 };
 
@@ -87,7 +89,10 @@ predict_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>()->default_value(""))("log-level",
         "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("h,help", "this help");
+        "quiet", "do not re-print the children's output")("pin",
+        "CPU placement of the children: auto (pin plant with the process it waits on when "
+        "exactly 2 CPUs are ours) or off",
+        cxxopts::value<std::string>()->default_value("auto"))("h,help", "this help");
     cxxopts::ParseResult args;
     try {
         args = opts.parse(argc, argv);
@@ -166,6 +171,8 @@ predict_options parse_options(int argc, char** argv)
     }
     o.log_level = args["log-level"].as<std::string>();
     o.quiet = args.count("quiet") != 0 || o.json;
+    o.pin = args["pin"].as<std::string>();
+    (void)harbour::launch::place_cosim(o.pin, false, {}); // checks the value before any start
     return o;
 }
 
@@ -265,6 +272,7 @@ int run_predict(int argc, char** argv)
     so.log_level = o.log_level;
     so.config = o.config;
     so.quiet_children = o.quiet;
+    so.pin = o.pin;
     so.with_waves = o.condition == harbour::scenario::condition::waves;
     so.commander = "controller";
     so.model = fs::absolute(o.model).string();

@@ -17,10 +17,9 @@ struct subcommand {
 std::map<std::string, subcommand>& registry();
 
 struct registrar {
-    registrar(const std::string& name, std::string summary,
-              std::function<int(int, char**)> run)
+    registrar(const std::string& name, std::string summary, std::function<int(int, char**)> run)
     {
-        registry()[name] = subcommand {std::move(summary), std::move(run)};
+        registry()[name] = subcommand{std::move(summary), std::move(run)};
     }
 };
 

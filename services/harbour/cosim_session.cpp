@@ -6,6 +6,7 @@
 #include "harbour/common/error.hpp"
 #include "harbour/config/ship_file.hpp"
 #include "harbour/dds/dds.hpp"
+#include "harbour/launch/placement.hpp"
 #include "harbour/logstore/reader.hpp"
 #include "harbour/wave_node/wave_message.hpp"
 
@@ -239,6 +240,7 @@ struct cosim_session::impl {
     std::string stop_reason;
     bool stopped = false;
     bool logger_ok = false;
+    launch::cpu_placement placement;
 };
 
 cosim_session::cosim_session(session_options options)
@@ -285,23 +287,29 @@ cosim_session::cosim_session(session_options options)
         a.insert(a.end(), extra.begin(), extra.end());
         return a;
     };
+    const launch::cpu_placement cpus
+        = launch::place_cosim(o.pin, o.with_waves, launch::allowed_cpus());
+    s.placement = cpus;
+    auto spec = [&](const std::string& name, const std::string& exe, std::vector<std::string> args,
+                    const std::vector<int>& on) {
+        launch::process_spec p{name, launch::resolve_executable(exe, bin), std::move(args), env};
+        p.cpus = on;
+        return p;
+    };
     s.plant = &s.children.start(
-        {"plant", launch::resolve_executable("harbour-plant", bin),
-            common_args({"--min-state-readers", o.with_waves ? "3" : "2"}), env},
+        spec("plant", "harbour-plant",
+            common_args({"--min-state-readers", o.with_waves ? "3" : "2"}), cpus.plant),
         sink);
     if (o.commander == "pilot") {
         s.commander = &s.children.start(
-            {"pilot", launch::resolve_executable("harbour-pilot", bin), common_args({}), env},
-            sink);
+            spec("pilot", "harbour-pilot", common_args({}), cpus.commander), sink);
     } else {
-        s.commander = &s.children.start(
-            {"controller", launch::resolve_executable("harbour-controller", bin),
-                common_args({"--model", o.model}), env},
+        s.commander = &s.children.start(spec("controller", "harbour-controller",
+                                            common_args({"--model", o.model}), cpus.commander),
             sink);
     }
     if (o.with_waves) {
-        s.wave = &s.children.start(
-            {"wave", launch::resolve_executable("harbour-wave", bin), common_args({}), env}, sink);
+        s.wave = &s.children.start(spec("wave", "harbour-wave", common_args({}), cpus.wave), sink);
     }
     s.b = std::make_unique<bus>(o.domain);
     const auto t_start = steady::now();
@@ -340,8 +348,8 @@ cosim_session::cosim_session(session_options options)
     // while the step waits on them (bench/waves/campaign_ratio.sh: waves 104 -> 88 us per step).
     // Its readers keep every sample (reliable, KEEP_ALL); a logger that falls behind makes the
     // writers wait (Cyclone's writer history watermarks), it never drops a sample.
-    launch::process_spec logger_spec{"logger", launch::resolve_executable("harbour-logger", bin),
-        common_args({"--db", o.db, "--drain-ms", "5"}), env};
+    auto logger_spec = spec(
+        "logger", "harbour-logger", common_args({"--db", o.db, "--drain-ms", "5"}), cpus.logger);
     logger_spec.nice = 10;
     s.logger = &s.children.start(std::move(logger_spec), sink);
     await_discovery(true, peers + " and logger");
@@ -383,6 +391,15 @@ std::string cosim_session::describe_children() const
             out += ", ";
         }
         out += c->name() + " pid " + std::to_string(c->pid());
+        const auto& p = impl_->placement;
+        const std::vector<int>* on = c.get() == impl_->plant ? &p.plant
+            : c.get() == impl_->commander                    ? &p.commander
+            : c.get() == impl_->wave                         ? &p.wave
+            : c.get() == impl_->logger                       ? &p.logger
+                                                             : nullptr;
+        if (on && !on->empty()) {
+            out += " cpu " + std::to_string(on->front());
+        }
     }
     return out;
 }

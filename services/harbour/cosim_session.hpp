@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace harbour::cli {
 
@@ -30,6 +31,9 @@ struct session_options {
     // `model`, a model file).
     std::string commander = "pilot";
     std::string model;
+    // CPU placement of the children: "auto" pins them when this process may use exactly two
+    // CPUs (launch::place_cosim), "off" leaves them to the scheduler.
+    std::string pin = "auto";
 };
 
 // One run: where it starts, where it is going, under which settings.

@@ -1,15 +1,13 @@
 // `harbour`: the project's CLI. Dispatches to the subcommand named by the first argument.
 
 #include "command.hpp"
-
 #include "harbour/common/error.hpp"
 
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <vector>
-
 #include <unistd.h>
+#include <vector>
 
 namespace harbour::cli {
 

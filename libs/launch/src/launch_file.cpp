@@ -180,6 +180,20 @@ launch_file parse_launch_file(
                         name, line_of(v), where, "must be an integer in 0..19");
                 }
                 spec.nice = static_cast<int>(n->get());
+            } else if (key == "cpus") {
+                const auto* a = v.as_array();
+                if (!a) {
+                    throw common::config_error(
+                        name, line_of(v), where, "must be an array of CPU numbers");
+                }
+                for (const auto& item : *a) {
+                    const auto* n = item.as_integer();
+                    if (!n || n->get() < 0 || n->get() >= 1024) {
+                        throw common::config_error(
+                            name, line_of(item), where, "must be an array of CPU numbers 0..1023");
+                    }
+                    spec.cpus.push_back(static_cast<int>(n->get()));
+                }
             } else if (key == "env") {
                 const auto* e = v.as_table();
                 if (!e) {
@@ -190,7 +204,7 @@ launch_file parse_launch_file(
                 }
             } else {
                 throw common::config_error(name, line_of(v), where,
-                    "unknown key (expected name, executable, args, env, nice)");
+                    "unknown key (expected name, executable, args, env, nice, cpus)");
             }
         }
         if (!have_name) {

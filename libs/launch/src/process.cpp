@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <poll.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <thread>
@@ -266,6 +267,16 @@ process::process(const process_spec& spec, line_sink sink)
             + " is outside 0..19");
     }
     const int spec_nice = spec.nice;
+    cpu_set_t cpu_set;
+    CPU_ZERO(&cpu_set);
+    for (const int c : spec.cpus) {
+        if (c < 0 || c >= CPU_SETSIZE) {
+            throw launch_error(
+                "cannot start " + spec.name + ": CPU " + std::to_string(c) + " does not exist");
+        }
+        CPU_SET(c, &cpu_set);
+    }
+    const bool set_cpus = !spec.cpus.empty();
     pipe_pair out, err, exec_report;
     const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
@@ -285,6 +296,10 @@ process::process(const process_spec& spec, line_sink sink)
             // Best effort: a lower priority is always allowed; failure leaves the child as is.
             errno = 0;
             [[maybe_unused]] const int n = ::nice(spec_nice);
+        }
+        if (set_cpus) {
+            // Best effort, like nice: a CPU outside our own set fails and leaves ours.
+            ::sched_setaffinity(0, sizeof cpu_set, &cpu_set);
         }
         sigset_t none;
         sigemptyset(&none);

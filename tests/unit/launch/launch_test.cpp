@@ -13,6 +13,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <mutex>
+#include <sched.h>
 #include <stdexcept>
 #include <string>
 #include <sys/resource.h>
@@ -109,6 +110,32 @@ TEST(process, nice_lowers_the_childs_priority_and_is_checked)
     bad.nice = 20;
     EXPECT_THROW(hl::process(bad, c.sink()), hl::launch_error);
     bad.nice = -1;
+    EXPECT_THROW(hl::process(bad, c.sink()), hl::launch_error);
+}
+
+TEST(process, cpus_pin_the_child)
+{
+    cpu_set_t ours;
+    ASSERT_EQ(::sched_getaffinity(0, sizeof ours, &ours), 0);
+    int last = -1;
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+        if (CPU_ISSET(c, &ours)) {
+            last = c;
+        }
+    }
+    ASSERT_GE(last, 0);
+    captured c;
+    {
+        // Cpus_allowed_list of the child itself, as the kernel reports it.
+        auto spec = sh("cpus", "grep Cpus_allowed_list /proc/self/status | cut -f2");
+        spec.cpus = {last};
+        hl::process p(spec, c.sink());
+        EXPECT_TRUE(p.wait().success());
+    }
+    ASSERT_EQ(c.lines.size(), 1u);
+    EXPECT_EQ(c.lines[0], "cpus|out|" + std::to_string(last));
+    auto bad = sh("bad", "true");
+    bad.cpus = {-1};
     EXPECT_THROW(hl::process(bad, c.sink()), hl::launch_error);
 }
 
@@ -218,6 +245,7 @@ name = "plant"
 executable = "/usr/bin/env"
 env = { ONLY_PLANT = "p" }
 nice = 5
+cpus = [0, 1]
 )",
         "t.toml", "/bin");
     ASSERT_EQ(lf.processes.size(), 2u);
@@ -233,6 +261,8 @@ nice = 5
     EXPECT_EQ(b.env[1].first, "ONLY_PLANT");
     EXPECT_EQ(a.nice, 0);
     EXPECT_EQ(b.nice, 5);
+    EXPECT_TRUE(a.cpus.empty());
+    EXPECT_EQ(b.cpus, (std::vector<int>{0, 1}));
 }
 
 void expect_config_error(const std::string& text, const std::string& needle)
@@ -264,6 +294,8 @@ TEST(launch_file, mistakes_name_the_line_and_key)
     expect_config_error("[env]\n", "no [[process]]");
     expect_config_error("[[process]]\nname = \"a\"\nexecutable = \"sh\"\nnice = 25\n",
         "bad.toml:4: process[0].nice: must be an integer in 0..19");
+    expect_config_error("[[process]]\nname = \"a\"\nexecutable = \"sh\"\ncpus = [\"0\"]\n",
+        "bad.toml:4: process[0].cpus: must be an array of CPU numbers");
     expect_config_error("[[process]\n", "bad.toml:1");
 }
 

@@ -10,6 +10,7 @@
 //   args = ["--domain", "42"]               # optional, strings
 //   env = { HARBOUR_X = "1" }               # optional, added after [env]
 //   nice = 10                               # optional, 0..19: lower CPU priority (a logger)
+//   cpus = [0]                              # optional: CPUs it may run on (affinity)
 //
 // Strings may use ${bin} (the directory of the running harbour), ${share:RELATIVE} (a file
 // shipped under deploy/, found as the ship files are, or $HARBOUR_SHARE_DIR), ${env:NAME} (our

@@ -40,6 +40,10 @@ struct process_spec {
     // process off the critical path, such as the logger of a lockstep campaign, so that on a
     // machine with few cores it yields to the processes the next step waits for.
     int nice = 0;
+    // CPUs the child may run on (sched_setaffinity before exec); empty: ours. A lockstep
+    // co-simulation on a two-core machine runs faster with the plant and the process it waits on
+    // sharing a core (cosim_session's placement, docs/benchmarks.md).
+    std::vector<int> cpus{};
 };
 
 // How a child ended.
