@@ -50,11 +50,18 @@ for ((i = 1; i <= rounds; i++)); do
       "$i" "$c" "$wall" "$steps" "$(awk -v w="$wall" -v s="$steps" 'BEGIN {print 1e6 * w / s}')" "$total"
   done
 done
+# Paired statistics: each round's waves campaign against the calm campaign run just before it
+# (machine load drifts over minutes and moves both), then the median over rounds. The ratio of
+# the two medians is printed as well.
+paste "$tmp/calm" "$tmp/waves" >"$tmp/pairs" # calm: wall steps total | waves: wall steps total
+r_runs=$(awk '{print $4 / $1}' "$tmp/pairs" | median)
+r_step=$(awk '{print ($4 / $5) / ($1 / $2)}' "$tmp/pairs" | median)
+r_total=$(awk '{print $6 / $3}' "$tmp/pairs" | median)
 cw=$(awk '{print $1}' "$tmp/calm" | median); ww=$(awk '{print $1}' "$tmp/waves" | median)
 ct=$(awk '{print $3}' "$tmp/calm" | median); wt=$(awk '{print $3}' "$tmp/waves" | median)
 cs=$(awk '{print 1e6 * $1 / $2}' "$tmp/calm" | median); ws=$(awk '{print 1e6 * $1 / $2}' "$tmp/waves" | median)
-printf 'median: calm %.2f s (%.1f us/step), waves %.2f s (%.1f us/step); campaign ratio %.2f, per-step ratio %.2f (load %s)\n' \
-  "$cw" "$cs" "$ww" "$ws" "$(awk -v a="$ww" -v b="$cw" 'BEGIN {print a / b}')" \
-  "$(awk -v a="$ws" -v b="$cs" 'BEGIN {print a / b}')" "$(cut -d' ' -f1-3 /proc/loadavg)"
-printf 'median whole command (processes started, discovery, runs, shutdown): calm %.2f s, waves %.2f s; ratio %.2f\n' \
-  "$ct" "$wt" "$(awk -v a="$wt" -v b="$ct" 'BEGIN {print a / b}')"
+printf 'per-round ratio waves/calm, median of %d: runs %.2f, per step %.2f, whole command %.2f\n' \
+  "$rounds" "$r_runs" "$r_step" "$r_total"
+printf 'medians: calm runs %.2f s (%.1f us/step), whole %.2f s; waves runs %.2f s (%.1f us/step), whole %.2f s; ratio of medians: runs %.2f, whole %.2f (load %s)\n' \
+  "$cw" "$cs" "$ct" "$ww" "$ws" "$wt" "$(awk -v a="$ww" -v b="$cw" 'BEGIN {print a / b}')" \
+  "$(awk -v a="$wt" -v b="$ct" 'BEGIN {print a / b}')" "$(cut -d' ' -f1-3 /proc/loadavg)"
