@@ -5,12 +5,8 @@
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
 #include "harbour/controller/controller_node.hpp"
-#include "harbour/dds/signals.hpp"
+#include "harbour/node/serve.hpp"
 #include "harbour/node/service_main.hpp"
-
-#include <spdlog/spdlog.h>
-
-#include <cstdio>
 
 int main(int argc, char** argv)
 {
@@ -23,29 +19,23 @@ int main(int argc, char** argv)
         options.add_options()("model",
             "model file (JSON, `harbour train --out`); without it the first ModelUpdate is "
             "used",
-            cxxopts::value<std::string>()->default_value(""))("name",
-            "commander name: origin of its RunEvents, matched against RunControl.commander",
-            cxxopts::value<std::string>()->default_value("controller"))("stale-after",
+            cxxopts::value<std::string>()->default_value(""))("stale-after",
             "real time: a ShipState older than this many seconds when answered gets rpm 0 (s)",
             cxxopts::value<std::string>()->default_value("0.5"));
+        harbour::node::add_name_flag(options,
+            "commander name: origin of its RunEvents, matched against RunControl.commander",
+            "controller");
         harbour::node::add_dispatch_flag(options);
-        const auto result = options.parse(argc, argv);
-        if (result.count("help") != 0) {
-            std::printf("%s\n", options.help().c_str());
+        const auto parsed = harbour::node::parse_flags(options, argc, argv);
+        if (!parsed) {
             return 0;
         }
-        if (!result.unmatched().empty()) {
-            throw harbour::common::input_error(
-                "unexpected argument '" + result.unmatched().front() + "'");
-        }
+        const auto& result = *parsed;
         const auto flags = harbour::node::read_common_flags(result);
         harbour::controller::controller_options opt;
         opt.commander.domain = flags.domain;
         opt.commander.vessel = flags.vessel;
-        opt.commander.name = result["name"].as<std::string>();
-        if (opt.commander.name.empty() || opt.commander.name.size() > 31) {
-            throw harbour::common::input_error("--name: must be 1..31 characters");
-        }
+        opt.commander.name = harbour::node::read_name_flag(result);
         opt.commander.listener_dispatch = harbour::node::read_dispatch_listener(result);
         opt.policy.stale_after_s = harbour::common::parse_number(
             result["stale-after"].as<std::string>(), "--stale-after");
@@ -63,15 +53,7 @@ int main(int argc, char** argv)
         }
         harbour::node::setup_logging(opt.commander.name, flags.log_level);
 
-        harbour::dds::shutdown_signals signals;
-        harbour::controller::controller_node node(opt, initial);
-        signals.notify(node.wake_guard());
-        node.run();
-        signals.forget(node.wake_guard());
-        if (harbour::dds::shutdown_signals::requested()) {
-            spdlog::info(
-                "signal {}: clean shutdown", harbour::dds::shutdown_signals::signal_number());
-        }
-        return 0;
+        return harbour::node::serve(
+            [&] { return harbour::controller::controller_node(opt, initial); });
     });
 }

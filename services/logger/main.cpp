@@ -3,13 +3,9 @@
 
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
-#include "harbour/dds/signals.hpp"
 #include "harbour/logger/logger_node.hpp"
+#include "harbour/node/serve.hpp"
 #include "harbour/node/service_main.hpp"
-
-#include <spdlog/spdlog.h>
-
-#include <cstdio>
 
 int main(int argc, char** argv)
 {
@@ -26,15 +22,11 @@ int main(int argc, char** argv)
             "take from the readers at most every this many milliseconds; samples wait in the "
             "readers meanwhile, none is lost (ms; 0: at every wake-up)",
             cxxopts::value<std::string>()->default_value("5"));
-        const auto result = options.parse(argc, argv);
-        if (result.count("help") != 0) {
-            std::printf("%s\n", options.help().c_str());
+        const auto parsed = harbour::node::parse_flags(options, argc, argv);
+        if (!parsed) {
             return 0;
         }
-        if (!result.unmatched().empty()) {
-            throw harbour::common::input_error(
-                "unexpected argument '" + result.unmatched().front() + "'");
-        }
+        const auto& result = *parsed;
         const auto flags = harbour::node::read_common_flags(result);
         if (result.count("db") == 0 || result["db"].as<std::string>().empty()) {
             throw harbour::common::input_error("--db FILE is required");
@@ -52,15 +44,6 @@ int main(int argc, char** argv)
             result["drain-ms"].as<std::string>(), "--drain-ms", 0, 1'000));
         harbour::node::setup_logging("logger", flags.log_level);
 
-        harbour::dds::shutdown_signals signals;
-        harbour::logger::logger_node node(opt);
-        signals.notify(node.wake_guard());
-        node.run();
-        signals.forget(node.wake_guard());
-        if (harbour::dds::shutdown_signals::requested()) {
-            spdlog::info(
-                "signal {}: clean shutdown", harbour::dds::shutdown_signals::signal_number());
-        }
-        return 0;
+        return harbour::node::serve([&] { return harbour::logger::logger_node(opt); });
     });
 }

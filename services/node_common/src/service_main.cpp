@@ -56,6 +56,33 @@ void add_dispatch_flag(cxxopts::Options& options)
         cxxopts::value<std::string>()->default_value("listener"));
 }
 
+std::optional<cxxopts::ParseResult> parse_flags(cxxopts::Options& options, int argc, char** argv)
+{
+    auto result = options.parse(argc, argv);
+    if (result.count("help") != 0) {
+        std::printf("%s\n", options.help().c_str());
+        return std::nullopt;
+    }
+    if (!result.unmatched().empty()) {
+        throw common::input_error("unexpected argument '" + result.unmatched().front() + "'");
+    }
+    return result;
+}
+
+void add_name_flag(cxxopts::Options& options, const std::string& help, const std::string& name)
+{
+    options.add_options()("name", help, cxxopts::value<std::string>()->default_value(name));
+}
+
+std::string read_name_flag(const cxxopts::ParseResult& result)
+{
+    auto name = result["name"].as<std::string>();
+    if (name.empty() || name.size() > 31) {
+        throw common::input_error("--name: must be 1..31 characters");
+    }
+    return name;
+}
+
 bool read_dispatch_listener(const cxxopts::ParseResult& result)
 {
     const auto d = result["dispatch"].as<std::string>();

@@ -10,6 +10,7 @@
 #include <cxxopts.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace harbour::node {
@@ -26,6 +27,17 @@ void add_common_flags(cxxopts::Options& options);
 
 // Reads them back, checked. Throws common::input_error naming the flag.
 common_flags read_common_flags(const cxxopts::ParseResult& result);
+
+// Parses argv. With --help: prints the help and returns nullopt (the caller exits 0). An
+// argument that no flag takes: common::input_error. cxxopts' own errors propagate (exit 2 via
+// guarded_main).
+std::optional<cxxopts::ParseResult> parse_flags(cxxopts::Options& options, int argc, char** argv);
+
+// Adds --name NAME (the node's name: the origin of its RunEvents, and for a commander the name
+// RunControl.commander is matched against), with `help` and a default.
+void add_name_flag(cxxopts::Options& options, const std::string& help, const std::string& name);
+// Reads it back: 1..31 characters (IDL string<31>), else common::input_error.
+std::string read_name_flag(const cxxopts::ParseResult& result);
 
 // Adds --dispatch listener|waitset (where a node handles its hot-path samples: on Cyclone's
 // receive thread, or on its own loop thread after a waitset wake).
