@@ -2,8 +2,9 @@
 # The subcommand sources are compiled into the executable, not a static library, so their
 # registrars are never dropped by the linker.
 file(GLOB harbour_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-# Pieces several subcommands share (the co-simulation session).
-list(APPEND harbour_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cosim_session.cpp)
+# Pieces several subcommands share (the co-simulation session, flag handling).
+list(APPEND harbour_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cosim_session.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli_flags.cpp)
 # Each subcommand declares what it links in cmd_<name>.cmake beside its source.
 set(HARBOUR_CLI_DEPS harbour::common cxxopts::cxxopts)
 file(GLOB harbour_cli_dep_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cmake)

@@ -6,6 +6,7 @@
 // docked with a complete log. A dead child never hangs it: every wait has a wall-clock deadline
 // and checks that the children are alive.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "cosim_session.hpp"
 #include "harbour/common/error.hpp"
@@ -14,7 +15,6 @@
 #include "harbour/dds/dds.hpp"
 #include "harbour/dynamics/ship.hpp"
 #include "harbour/guidance/docking.hpp"
-#include "harbour/launch/placement.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
 #include "harbour/scenario/scenario.hpp"
@@ -149,29 +149,18 @@ campaign_options parse_options(int argc, char** argv)
         "seed of the runs (-; default: the scenario's)",
         cxxopts::value<std::string>())("log-level", "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("pin",
-        "CPU placement of the children: auto (pin plant with the process it waits on when "
-        "exactly 2 CPUs are ours) or off",
-        cxxopts::value<std::string>()->default_value("auto"))("h,help", "this help");
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw harbour::common::input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help()
-                  << "Starts harbour-logger, harbour-plant, harbour-pilot (and harbour-wave for "
-                     "waves; siblings of this harbour) on deploy/dds/cyclonedds-loopback.xml "
-                     "($HARBOUR_SHARE_DIR overrides). Tolerances per condition come from the "
-                     "scenario (paper: 5 % calm, 10 % waves). Exit 0 only if every run docked and "
-                     "its log is complete.\n";
+        "quiet", "do not re-print the children's output")("h,help", "this help");
+    harbour::cli::add_pin_flag(opts);
+    const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
+        "Starts harbour-logger, harbour-plant, harbour-pilot (and harbour-wave for "
+        "waves; siblings of this harbour) on deploy/dds/cyclonedds-loopback.xml "
+        "($HARBOUR_SHARE_DIR overrides). Tolerances per condition come from the "
+        "scenario (paper: 5 % calm, 10 % waves). Exit 0 only if every run docked and "
+        "its log is complete.\n");
+    if (!parsed) {
         std::exit(harbour::common::exit_ok);
     }
-    if (!args.unmatched().empty()) {
-        throw harbour::common::input_error(
-            "unexpected argument '" + args.unmatched().front() + "'");
-    }
+    const auto& args = *parsed;
     campaign_options o;
     const std::string scenario_path = args.count("scenario")
         ? args["scenario"].as<std::string>()
@@ -270,8 +259,7 @@ campaign_options parse_options(int argc, char** argv)
     }
     o.log_level = args["log-level"].as<std::string>();
     o.quiet_children = args.count("quiet") != 0;
-    o.pin = args["pin"].as<std::string>();
-    (void)harbour::launch::place_cosim(o.pin, false, {}); // checks the value before any start
+    o.pin = harbour::cli::read_pin_flag(args);
     return o;
 }
 

@@ -7,6 +7,7 @@
 // predict), so the demo exercises exactly what a user would type, and every process it starts is
 // reaped by libs/launch even when a stage fails.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
@@ -128,24 +129,15 @@ demo_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>())("keep",
         "keep an existing log in DIR (default: start a "
         "new one)")("h,help", "this help");
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw harbour::common::input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help()
-                  << "Writes DIR/harbour.db (every run), DIR/models/{calm,waves}.json, "
-                     "DIR/train/<condition>/ (metrics, loss per epoch, dataset), "
-                     "DIR/predictions.json and DIR/report/index.html. Exit 0 when the four "
-                     "Table 4 cases dock.\n";
+    const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
+        "Writes DIR/harbour.db (every run), DIR/models/{calm,waves}.json, "
+        "DIR/train/<condition>/ (metrics, loss per epoch, dataset), "
+        "DIR/predictions.json and DIR/report/index.html. Exit 0 when the four "
+        "Table 4 cases dock.\n");
+    if (!parsed) {
         std::exit(harbour::common::exit_ok);
     }
-    if (!args.unmatched().empty()) {
-        throw harbour::common::input_error(
-            "unexpected argument '" + args.unmatched().front() + "'");
-    }
+    const auto& args = *parsed;
     demo_options o;
     o.out = args["out"].as<std::string>();
     if (o.out.empty()) {

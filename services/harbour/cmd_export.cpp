@@ -1,6 +1,7 @@
 // `harbour export --db FILE --run ID --csv OUT`: one run of a log database as CSV, one row per
 // step (docs/logging.md). Fixed printf formats: identical runs give byte-identical files.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/logstore/reader.hpp"
@@ -63,28 +64,19 @@ int run_export(int argc, char** argv)
         cxxopts::value<std::string>())("run", "run_id to export (see harbour runs)",
         cxxopts::value<long long>())("csv", "output CSV file ('-' for standard output)",
         cxxopts::value<std::string>())("h,help", "this help");
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw harbour::common::input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help()
-                  << "Columns: t (s), x, y (m, north/east), psi_deg, u, v (m/s), r_deg_s, "
-                     "rudder_deg, rpm (per motor); plus wave_x_n, wave_y_n (N), wave_n_nm "
-                     "(N·m) for runs with waves. Row k is state k with command k; the last "
-                     "state holds the previous command (zero-order hold).\n";
+    const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
+        "Columns: t (s), x, y (m, north/east), psi_deg, u, v (m/s), r_deg_s, "
+        "rudder_deg, rpm (per motor); plus wave_x_n, wave_y_n (N), wave_n_nm "
+        "(N·m) for runs with waves. Row k is state k with command k; the last "
+        "state holds the previous command (zero-order hold).\n");
+    if (!parsed) {
         return harbour::common::exit_ok;
     }
+    const auto& args = *parsed;
     for (const char* required : {"db", "run", "csv"}) {
         if (!args.count(required)) {
             throw harbour::common::input_error(std::string("--") + required + " is required");
         }
-    }
-    if (!args.unmatched().empty()) {
-        throw harbour::common::input_error(
-            "unexpected argument '" + args.unmatched().front() + "'");
     }
     const auto db_path = args["db"].as<std::string>();
     const auto run_id = static_cast<std::int64_t>(args["run"].as<long long>());

@@ -3,6 +3,7 @@
 // until DOCKED or the time limit, prints the predicted motion states at a readable interval and a
 // verdict (or one JSON object with --json). Exit 0 docked, 1 not docked, 2 bad input.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "cosim_session.hpp"
 #include "harbour/ann/features.hpp"
@@ -11,7 +12,6 @@
 #include "harbour/common/parse.hpp"
 #include "harbour/config/ship_file.hpp"
 #include "harbour/dynamics/parse_state.hpp"
-#include "harbour/launch/placement.hpp"
 #include "harbour/logstore/reader.hpp"
 #include "harbour/scenario/scenario.hpp"
 
@@ -89,27 +89,16 @@ predict_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>()->default_value(""))("log-level",
         "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("pin",
-        "CPU placement of the children: auto (pin plant with the process it waits on when "
-        "exactly 2 CPUs are ours) or off",
-        cxxopts::value<std::string>()->default_value("auto"))("h,help", "this help");
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw harbour::common::input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help()
-                  << "Exit status: 0 docked, 1 not docked (TIMEOUT, FAULT, ABORTED), 2 bad "
-                     "input.\n--json prints {docked, time_s, steps, final {x, y, psi_deg, u}, "
-                     "error {x, y, psi_deg}, run_id, outcome, reason, tolerance}.\n";
+        "quiet", "do not re-print the children's output")("h,help", "this help");
+    harbour::cli::add_pin_flag(opts);
+    const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
+        "Exit status: 0 docked, 1 not docked (TIMEOUT, FAULT, ABORTED), 2 bad "
+        "input.\n--json prints {docked, time_s, steps, final {x, y, psi_deg, u}, "
+        "error {x, y, psi_deg}, run_id, outcome, reason, tolerance}.\n");
+    if (!parsed) {
         std::exit(harbour::common::exit_ok);
     }
-    if (!args.unmatched().empty()) {
-        throw harbour::common::input_error(
-            "unexpected argument '" + args.unmatched().front() + "'");
-    }
+    const auto& args = *parsed;
     predict_options o;
     if (!args.count("model")) {
         throw harbour::common::input_error("--model FILE is required");
@@ -171,8 +160,7 @@ predict_options parse_options(int argc, char** argv)
     }
     o.log_level = args["log-level"].as<std::string>();
     o.quiet = args.count("quiet") != 0 || o.json;
-    o.pin = args["pin"].as<std::string>();
-    (void)harbour::launch::place_cosim(o.pin, false, {}); // checks the value before any start
+    o.pin = harbour::cli::read_pin_flag(args);
     return o;
 }
 

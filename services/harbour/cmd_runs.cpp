@@ -1,5 +1,6 @@
 // `harbour runs --db FILE [--json]`: the runs of a log database, as a table or as JSON.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/logstore/reader.hpp"
@@ -78,27 +79,18 @@ int run_runs(int argc, char** argv)
     opts.add_options()("db", "log database (SQLite file written by harbour-logger)",
         cxxopts::value<std::string>())("json", "print a JSON array of runs instead of a table")(
         "h,help", "this help");
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw harbour::common::input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help()
-                  << "JSON fields: run_id, vessel_id, condition, initial "
-                     "{x, y (m), psi_deg, u, v (m/s), r_deg_s}, goal, commander, "
-                     "mode, seed, dt (s), substeps, outcome (DOCKED | TIMEOUT | "
-                     "ABORTED | FAULT | STOPPED | null while running), time_s, "
-                     "steps, reason, origin, gaps.\n";
+    const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
+        "JSON fields: run_id, vessel_id, condition, initial "
+        "{x, y (m), psi_deg, u, v (m/s), r_deg_s}, goal, commander, "
+        "mode, seed, dt (s), substeps, outcome (DOCKED | TIMEOUT | "
+        "ABORTED | FAULT | STOPPED | null while running), time_s, "
+        "steps, reason, origin, gaps.\n");
+    if (!parsed) {
         return harbour::common::exit_ok;
     }
+    const auto& args = *parsed;
     if (!args.count("db")) {
         throw harbour::common::input_error("--db FILE is required");
-    }
-    if (!args.unmatched().empty()) {
-        throw harbour::common::input_error(
-            "unexpected argument '" + args.unmatched().front() + "'");
     }
     const harbour::logstore::reader log(args["db"].as<std::string>());
     const auto runs = log.runs();

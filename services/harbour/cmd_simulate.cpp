@@ -5,6 +5,7 @@
 // t ≤ t_k. Output: one CSV row per step from t = 0 to t = duration, each with the state at t_k and
 // the command applied (after the limits) from t_k on.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
@@ -26,6 +27,9 @@
 #include <vector>
 
 namespace {
+
+using harbour::cli::number_flag;
+using harbour::cli::single_flag;
 
 using harbour::common::input_error;
 namespace dyn = harbour::dynamics;
@@ -103,22 +107,12 @@ std::vector<schedule_row> read_commands_csv(const std::string& path)
     return rows;
 }
 
-// A flag's string value, refusing repeats (cxxopts would silently keep the last one).
-std::string flag(const cxxopts::ParseResult& r, const std::string& name)
-{
-    if (r.count(name) > 1) {
-        throw input_error(
-            "--" + name + " given " + std::to_string(r.count(name)) + " times; give it once");
-    }
-    return r[name].as<std::string>();
-}
-
 std::string required(const cxxopts::ParseResult& r, const std::string& name, const char* form)
 {
     if (r.count(name) == 0) {
         throw input_error("--" + name + " is required (" + form + "; see --help)");
     }
-    return flag(r, name);
+    return single_flag(r, name);
 }
 
 cxxopts::Options make_options()
@@ -168,23 +162,16 @@ void write_row(std::FILE* out, double t, const dyn::state& s, const dyn::command
 int run_simulate(int argc, char** argv)
 {
     cxxopts::Options options = make_options();
-    cxxopts::ParseResult r;
-    try {
-        r = options.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw input_error(std::string(e.what()) + " (see --help)");
-    }
-    if (r.count("help") != 0) {
-        std::cout << options.help() << '\n'
-                  << "Example:\n  harbour simulate --initial 0,0,0 --rudder-deg 20 --rpm 600 "
-                     "--duration 60 --out turn.csv\n"
-                     "Exit status: 0 done, 2 bad flag or file (one line on stderr), 1 model "
-                     "failure.\n";
+    const auto parsed = harbour::cli::parse_or_help(options, argc, argv,
+        "\n"
+        "Example:\n  harbour simulate --initial 0,0,0 --rudder-deg 20 --rpm 600 "
+        "--duration 60 --out turn.csv\n"
+        "Exit status: 0 done, 2 bad flag or file (one line on stderr), 1 model "
+        "failure.\n");
+    if (!parsed) {
         return harbour::common::exit_ok;
     }
-    if (!r.unmatched().empty()) {
-        throw input_error("unexpected argument '" + r.unmatched().front() + "' (see --help)");
-    }
+    const auto& r = *parsed;
 
     // Everything is checked before the output file is touched.
     const dyn::state initial = dyn::parse_initial_state(
@@ -192,22 +179,22 @@ int run_simulate(int argc, char** argv)
     const double duration
         = harbour::common::parse_number(required(r, "duration", "seconds"), "--duration");
     if (!(duration > 0.0)) {
-        throw input_error("--duration: must be > 0 s, got " + flag(r, "duration"));
+        throw input_error("--duration: must be > 0 s, got " + single_flag(r, "duration"));
     }
     const double dt
-        = r.count("dt") != 0 ? harbour::common::parse_number(flag(r, "dt"), "--dt") : 0.1;
+        = r.count("dt") != 0 ? harbour::common::parse_number(single_flag(r, "dt"), "--dt") : 0.1;
     if (!(dt > 0.0)) {
-        throw input_error("--dt: must be > 0 s, got " + flag(r, "dt"));
+        throw input_error("--dt: must be > 0 s, got " + single_flag(r, "dt"));
     }
     const int substeps = r.count("substeps") != 0 ? static_cast<int>(harbour::common::parse_integer(
-                             flag(r, "substeps"), "--substeps", 1, 100000))
+                             single_flag(r, "substeps"), "--substeps", 1, 100000))
                                                   : 10;
     const double steps_real = duration / dt;
     const long long steps = std::llround(steps_real);
     if (std::fabs(steps_real - static_cast<double>(steps)) > 1e-6 || steps < 1) {
-        const std::string dt_text = r.count("dt") != 0 ? flag(r, "dt") : std::string("0.1");
+        const std::string dt_text = r.count("dt") != 0 ? single_flag(r, "dt") : std::string("0.1");
         throw input_error("--duration: must be a whole number of steps of --dt " + dt_text
-            + " s, got " + flag(r, "duration") + " s");
+            + " s, got " + single_flag(r, "duration") + " s");
     }
     if (steps > 100'000'000) {
         throw input_error("--duration: at most 1e8 steps of --dt, got " + std::to_string(steps));
@@ -221,11 +208,11 @@ int run_simulate(int argc, char** argv)
         throw input_error("--commands and --rudder-deg/--rpm exclude each other; give one");
     }
     if (has_schedule) {
-        schedule = read_commands_csv(flag(r, "commands"));
+        schedule = read_commands_csv(single_flag(r, "commands"));
     } else if (has_rudder && has_rpm) {
         schedule.push_back(
-            {0.0, harbour::common::parse_number(flag(r, "rudder-deg"), "--rudder-deg"),
-                harbour::common::parse_number(flag(r, "rpm"), "--rpm")});
+            {0.0, harbour::common::parse_number(single_flag(r, "rudder-deg"), "--rudder-deg"),
+                harbour::common::parse_number(single_flag(r, "rpm"), "--rpm")});
     } else if (has_rudder || has_rpm) {
         throw input_error(std::string(has_rudder ? "--rpm" : "--rudder-deg") + " is required with "
             + (has_rudder ? "--rudder-deg" : "--rpm"));
@@ -234,7 +221,7 @@ int run_simulate(int argc, char** argv)
     }
 
     const std::string ship_path = r.count("ship") != 0
-        ? flag(r, "ship")
+        ? single_flag(r, "ship")
         : harbour::config::find_share_file(
             harbour::config::default_ship_relative, harbour::cli::executable_dir());
     dyn::plant_model model{harbour::config::load_ship_file(ship_path)};

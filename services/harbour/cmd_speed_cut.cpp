@@ -11,6 +11,7 @@
 // The wave forces are evaluated at the maneuvering pose; the pilot sees the published pose (plus
 // the wave-frequency displacement), as the processes do.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
@@ -35,6 +36,9 @@
 
 namespace {
 
+using harbour::cli::number_flag;
+using harbour::cli::single_flag;
+
 using harbour::common::input_error;
 namespace dyn = harbour::dynamics;
 namespace waves = harbour::waves;
@@ -44,21 +48,6 @@ constexpr double rad_per_deg = std::numbers::pi / 180.0;
 struct sample {
     double t_s, u_mps, rpm;
 };
-
-std::string flag(const cxxopts::ParseResult& r, const std::string& name)
-{
-    if (r.count(name) > 1) {
-        throw input_error(
-            "--" + name + " given " + std::to_string(r.count(name)) + " times; give it once");
-    }
-    return r[name].as<std::string>();
-}
-
-double number_flag(const cxxopts::ParseResult& r, const std::string& name, double fallback)
-{
-    return r.count(name) != 0 ? harbour::common::parse_number(flag(r, name), "--" + name)
-                              : fallback;
-}
 
 // One step of the co-simulation loop: wave answer for the maneuvering state, then RK4.
 struct coupled {
@@ -184,42 +173,36 @@ int run_speed_cut(int argc, char** argv)
         "N")("heading-deg", "docking run: initial heading (deg; default 0, one of Table 3's)",
         cxxopts::value<std::string>(), "D")("coast", "record after the cut (s, > 0; default 60)",
         cxxopts::value<std::string>(), "S")("h,help", "print this help and exit");
-    cxxopts::ParseResult r;
-    try {
-        r = o.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw input_error(std::string(e.what()) + " (see --help)");
-    }
-    if (r.count("help") != 0) {
-        std::cout << o.help() << "\nExample:\n  harbour speed-cut --out speed.csv && "
-                  << "python3 scripts/plot-speed-after-cut.py speed.csv docs/speed-after-cut.png\n";
+    const auto parsed = harbour::cli::parse_or_help(o, argc, argv,
+        "\nExample:\n  harbour speed-cut --out speed.csv && "
+        "python3 scripts/plot-speed-after-cut.py speed.csv docs/speed-after-cut.png\n");
+    if (!parsed) {
         return harbour::common::exit_ok;
     }
-    if (!r.unmatched().empty()) {
-        throw input_error("unexpected argument '" + r.unmatched().front() + "' (see --help)");
-    }
+    const auto& r = *parsed;
     if (r.count("out") == 0) {
         throw input_error("--out is required (CSV file or -; see --help)");
     }
     const double rpm = number_flag(r, "rpm", 600.0);
     if (!(rpm > 0.0)) {
-        throw input_error("--rpm: must be > 0, got " + flag(r, "rpm"));
+        throw input_error("--rpm: must be > 0, got " + single_flag(r, "rpm"));
     }
     const double heading = number_flag(r, "heading-deg", 0.0);
     if (heading < -180.0 || heading > 180.0) {
-        throw input_error("--heading-deg: must be in [-180, 180], got " + flag(r, "heading-deg"));
+        throw input_error(
+            "--heading-deg: must be in [-180, 180], got " + single_flag(r, "heading-deg"));
     }
     const double coast = number_flag(r, "coast", 60.0);
     if (!(coast > 0.0) || coast > 3600.0) {
-        throw input_error("--coast: must be in (0, 3600] s, got " + flag(r, "coast"));
+        throw input_error("--coast: must be in (0, 3600] s, got " + single_flag(r, "coast"));
     }
     const auto exe = harbour::cli::executable_dir();
     const std::string scenario_path = r.count("scenario") != 0
-        ? flag(r, "scenario")
+        ? single_flag(r, "scenario")
         : harbour::config::find_share_file(harbour::scenario::default_scenario_relative, exe);
     const auto sc = harbour::scenario::load_scenario(scenario_path);
     const std::string ship_path = r.count("ship") != 0
-        ? flag(r, "ship")
+        ? single_flag(r, "ship")
         : (sc.ship_file
                 ? *sc.ship_file
                 : harbour::config::find_share_file(harbour::config::default_ship_relative, exe));
@@ -253,7 +236,7 @@ int run_speed_cut(int argc, char** argv)
                 heading * rad_per_deg, coast)});
     }
 
-    const std::string out_path = flag(r, "out");
+    const std::string out_path = single_flag(r, "out");
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
     std::FILE* out = stdout;
     if (out_path != "-") {

@@ -8,6 +8,7 @@
 // side. Scalers are fitted on the training part. A grid selects by validation error and records
 // the paper's choice (lowest training error) beside it.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/ann/features.hpp"
 #include "harbour/ann/fit.hpp"
@@ -133,26 +134,18 @@ train_config parse_options(int argc, char** argv)
          cxxopts::value<std::string>()->default_value("10"))
         ("h,help", "this help");
     // clang-format on
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help()
-                  << "The model's metrics are mean squared errors on the standardised targets, "
-                     "averaged over samples and both outputs (train_mse, validation_mse, "
-                     "test_mse). With --grid the model written is the configuration with the "
-                     "lowest validation error; the paper's choice (lowest training error) is "
-                     "recorded beside it (and written as DIR/paper_choice_model.json with "
-                     "--report). Training follows scikit-learn's MLPRegressor (Adam, "
-                     "β 0.9/0.999, ε 1e-8, Glorot init, shuffled batches).\n";
+    const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
+        "The model's metrics are mean squared errors on the standardised targets, "
+        "averaged over samples and both outputs (train_mse, validation_mse, "
+        "test_mse). With --grid the model written is the configuration with the "
+        "lowest validation error; the paper's choice (lowest training error) is "
+        "recorded beside it (and written as DIR/paper_choice_model.json with "
+        "--report). Training follows scikit-learn's MLPRegressor (Adam, "
+        "β 0.9/0.999, ε 1e-8, Glorot init, shuffled batches).\n");
+    if (!parsed) {
         std::exit(harbour::common::exit_ok);
     }
-    if (!args.unmatched().empty()) {
-        throw input_error("unexpected argument '" + args.unmatched().front() + "'");
-    }
+    const auto& args = *parsed;
     for (const char* required : {"db", "condition", "out"}) {
         if (!args.count(required)) {
             throw input_error(std::string("--") + required + " is required (see --help)");

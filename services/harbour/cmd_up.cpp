@@ -2,6 +2,7 @@
 // foreground with "[name] " prefixed output; Ctrl-C (or SIGTERM) stops them all. When one of
 // them exits by itself the others are stopped too, since the system is incomplete without it.
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/launch/launch_file.hpp"
@@ -73,16 +74,12 @@ int run_up(int argc, char** argv)
         "seconds between SIGTERM and SIGKILL when stopping (s)",
         cxxopts::value<double>()->default_value("3"))("h,help", "this help");
     opts.parse_positional({"file"});
-    cxxopts::ParseResult args;
-    try {
-        args = opts.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw harbour::common::input_error(e.what());
-    }
-    if (args.count("help")) {
-        std::cout << opts.help() << "Launch file format: see deploy/launch/calm.toml.\n";
+    const auto parsed = harbour::cli::parse_or_help(
+        opts, argc, argv, "Launch file format: see deploy/launch/calm.toml.\n");
+    if (!parsed) {
         return harbour::common::exit_ok;
     }
+    const auto& args = *parsed;
     if (!args.count("file")) {
         throw harbour::common::input_error("a launch FILE is required (e.g. deploy/launch/"
                                            "calm.toml)");

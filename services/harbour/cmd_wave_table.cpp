@@ -3,6 +3,7 @@
 // wave model reads (docs/waves.md, "Table format"). The shipped deploy/waves/box-9m45.csv is
 //   harbour wave-table --out deploy/waves/box-9m45.csv
 
+#include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
@@ -22,22 +23,10 @@
 
 namespace {
 
+using harbour::cli::number_flag;
+using harbour::cli::single_flag;
+
 using harbour::common::input_error;
-
-std::string flag(const cxxopts::ParseResult& r, const std::string& name)
-{
-    if (r.count(name) > 1) {
-        throw input_error(
-            "--" + name + " given " + std::to_string(r.count(name)) + " times; give it once");
-    }
-    return r[name].as<std::string>();
-}
-
-double number_flag(const cxxopts::ParseResult& r, const std::string& name, double fallback)
-{
-    return r.count(name) != 0 ? harbour::common::parse_number(flag(r, name), "--" + name)
-                              : fallback;
-}
 
 // from, from + step, … up to `to` inclusive, rounded to 1e-9 so that the text is clean.
 std::vector<double> range(double from, double to, double step, std::size_t max_count)
@@ -73,38 +62,30 @@ int run_wave_table(int argc, char** argv)
         "R")("lambda-max", "largest λ/L (–; default 2.0)", cxxopts::value<std::string>(), "R")(
         "lambda-step", "λ/L step (–, > 0; default 0.05)", cxxopts::value<std::string>(), "R")(
         "h,help", "print this help and exit");
-    cxxopts::ParseResult r;
-    try {
-        r = o.parse(argc, argv);
-    } catch (const cxxopts::exceptions::exception& e) {
-        throw input_error(std::string(e.what()) + " (see --help)");
-    }
-    if (r.count("help") != 0) {
-        std::cout << o.help()
-                  << "\nExample:\n  harbour wave-table --out deploy/waves/box-9m45.csv\n"
-                  << "Exit status: 0 written, 2 bad flag or file (one line on stderr).\n";
+    const auto parsed = harbour::cli::parse_or_help(o, argc, argv,
+        "\nExample:\n  harbour wave-table --out deploy/waves/box-9m45.csv\n"
+        "Exit status: 0 written, 2 bad flag or file (one line on stderr).\n");
+    if (!parsed) {
         return harbour::common::exit_ok;
     }
-    if (!r.unmatched().empty()) {
-        throw input_error("unexpected argument '" + r.unmatched().front() + "' (see --help)");
-    }
+    const auto& r = *parsed;
     if (r.count("out") == 0) {
         throw input_error("--out is required (CSV file or -; see --help)");
     }
     const double reflection = number_flag(r, "reflection", 0.5);
     if (reflection < 0.0 || reflection > 1.0) {
-        throw input_error("--reflection: must be in [0, 1], got " + flag(r, "reflection"));
+        throw input_error("--reflection: must be in [0, 1], got " + single_flag(r, "reflection"));
     }
     const double lever = number_flag(r, "drift-yaw-lever", 0.0);
     if (lever < 0.0 || lever > 1.0) {
         throw input_error(
-            "--drift-yaw-lever: must be in [0, 1], got " + flag(r, "drift-yaw-lever"));
+            "--drift-yaw-lever: must be in [0, 1], got " + single_flag(r, "drift-yaw-lever"));
     }
     const double beta_step = number_flag(r, "beta-step-deg", 5.0);
     const double turns = 360.0 / beta_step;
     if (!(beta_step > 0.0) || beta_step > 180.0 || std::abs(turns - std::round(turns)) > 1e-9) {
         throw input_error("--beta-step-deg: must divide 360 into at least 2 steps, got "
-            + flag(r, "beta-step-deg"));
+            + single_flag(r, "beta-step-deg"));
     }
     const double lmin = number_flag(r, "lambda-min", 0.25);
     const double lmax = number_flag(r, "lambda-max", 2.0);
@@ -114,14 +95,14 @@ int run_wave_table(int argc, char** argv)
             "--lambda-min/--lambda-max/--lambda-step: need 0 < min <= max and step > 0");
     }
     const std::string ship_path = r.count("ship") != 0
-        ? flag(r, "ship")
+        ? single_flag(r, "ship")
         : harbour::config::find_share_file(
             harbour::config::default_ship_relative, harbour::cli::executable_dir());
     const auto hull = harbour::scenario::hull_from_ship(harbour::config::load_ship_file(ship_path));
     const auto betas = range(0.0, 360.0 - beta_step, beta_step, 100000);
     const auto lambdas = range(lmin, lmax, lstep, 100000);
 
-    const std::string out_path = flag(r, "out");
+    const std::string out_path = single_flag(r, "out");
     if (out_path == "-") {
         harbour::waves::write_regular_table(std::cout, hull, reflection, lever, betas, lambdas);
         return std::cout ? harbour::common::exit_ok : harbour::common::exit_failure;

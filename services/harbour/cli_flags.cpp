@@ -1,0 +1,60 @@
+#include "cli_flags.hpp"
+
+#include "harbour/common/error.hpp"
+#include "harbour/common/parse.hpp"
+#include "harbour/launch/placement.hpp"
+
+#include <iostream>
+
+namespace harbour::cli {
+
+std::optional<cxxopts::ParseResult> parse_or_help(
+    cxxopts::Options& opts, int argc, char** argv, const std::string& epilogue)
+{
+    std::optional<cxxopts::ParseResult> r;
+    try {
+        r = opts.parse(argc, argv);
+    } catch (const cxxopts::exceptions::exception& e) {
+        throw common::input_error(std::string(e.what()) + " (see --help)");
+    }
+    if (r->count("help") != 0) {
+        std::cout << opts.help() << epilogue;
+        return std::nullopt;
+    }
+    if (!r->unmatched().empty()) {
+        throw common::input_error(
+            "unexpected argument '" + r->unmatched().front() + "' (see --help)");
+    }
+    return r;
+}
+
+std::string single_flag(const cxxopts::ParseResult& r, const std::string& name)
+{
+    if (r.count(name) > 1) {
+        throw common::input_error(
+            "--" + name + " given " + std::to_string(r.count(name)) + " times; give it once");
+    }
+    return r[name].as<std::string>();
+}
+
+double number_flag(const cxxopts::ParseResult& r, const std::string& name, double fallback)
+{
+    return r.count(name) != 0 ? common::parse_number(single_flag(r, name), "--" + name) : fallback;
+}
+
+void add_pin_flag(cxxopts::Options& opts)
+{
+    opts.add_options()("pin",
+        "CPU placement of the children: auto (pin the plant with the process it waits on when "
+        "exactly 2 CPUs are ours) or off",
+        cxxopts::value<std::string>()->default_value("auto"));
+}
+
+std::string read_pin_flag(const cxxopts::ParseResult& r)
+{
+    auto pin = single_flag(r, "pin");
+    (void)launch::place_cosim(pin, false, {}); // checks the value before anything starts
+    return pin;
+}
+
+} // namespace harbour::cli
