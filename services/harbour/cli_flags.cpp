@@ -4,7 +4,10 @@
 #include "harbour/common/parse.hpp"
 #include "harbour/launch/placement.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <stdexcept>
 
 namespace harbour::cli {
 
@@ -55,6 +58,33 @@ std::string read_pin_flag(const cxxopts::ParseResult& r)
     auto pin = single_flag(r, "pin");
     (void)launch::place_cosim(pin, false, {}); // checks the value before anything starts
     return pin;
+}
+
+void file_closer::operator()(std::FILE* f) const
+{
+    if (f != nullptr && f != stdout) {
+        std::fclose(f);
+    }
+}
+
+output_file open_output(const std::string& path, const std::string& flag)
+{
+    if (path == "-") {
+        return output_file(stdout);
+    }
+    output_file f(std::fopen(path.c_str(), "w"));
+    if (!f) {
+        throw common::input_error(
+            "--" + flag + ": cannot open '" + path + "' for writing: " + std::strerror(errno));
+    }
+    return f;
+}
+
+void finish_output(std::FILE* out, const std::string& path)
+{
+    if (std::fflush(out) != 0 || std::ferror(out) != 0) {
+        throw std::runtime_error("writing '" + path + "' failed: " + std::strerror(errno));
+    }
 }
 
 } // namespace harbour::cli

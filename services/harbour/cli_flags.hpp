@@ -3,6 +3,8 @@
 
 #include <cxxopts.hpp>
 
+#include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -24,5 +26,16 @@ double number_flag(const cxxopts::ParseResult& r, const std::string& name, doubl
 void add_pin_flag(cxxopts::Options& opts);
 // Reads it back, checked (common::input_error naming --pin).
 std::string read_pin_flag(const cxxopts::ParseResult& r);
+
+// Where a subcommand writes its table: "-" is standard output (never closed), else the file,
+// created or truncated. Throws common::input_error "--FLAG: cannot open 'PATH' for writing:
+// REASON" before anything is written.
+struct file_closer {
+    void operator()(std::FILE* f) const;
+};
+using output_file = std::unique_ptr<std::FILE, file_closer>;
+output_file open_output(const std::string& path, const std::string& flag);
+// Flushes `out` and throws std::runtime_error naming `path` if any write to it failed.
+void finish_output(std::FILE* out, const std::string& path);
 
 } // namespace harbour::cli

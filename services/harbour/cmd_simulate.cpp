@@ -227,16 +227,8 @@ int run_simulate(int argc, char** argv)
     dyn::plant_model model{harbour::config::load_ship_file(ship_path)};
 
     const std::string out_path = required(r, "out", "CSV file or -");
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
-    std::FILE* out = stdout;
-    if (out_path != "-") {
-        file.reset(std::fopen(out_path.c_str(), "w"));
-        if (!file) {
-            throw input_error(
-                "--out: cannot open '" + out_path + "' for writing: " + std::strerror(errno));
-        }
-        out = file.get();
-    }
+    const auto file = harbour::cli::open_output(out_path, "out");
+    std::FILE* out = file.get();
     std::fputs("t,x,y,psi_deg,u,v,r_deg_s,rudder_deg,rpm\n", out);
 
     dyn::state s = initial;
@@ -255,9 +247,7 @@ int run_simulate(int argc, char** argv)
             s = model.step(s, wanted, dyn::body_force{}, dt, substeps);
         }
     }
-    if (std::fflush(out) != 0 || std::ferror(out) != 0) {
-        throw std::runtime_error("writing '" + out_path + "' failed: " + std::strerror(errno));
-    }
+    harbour::cli::finish_output(out, out_path);
     const auto& counts = model.counters();
     if (counts.rudder + counts.rpm > 0) {
         std::cerr << "harbour simulate: warning: commands beyond the ship's limits were clamped in "

@@ -237,16 +237,8 @@ int run_speed_cut(int argc, char** argv)
     }
 
     const std::string out_path = single_flag(r, "out");
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
-    std::FILE* out = stdout;
-    if (out_path != "-") {
-        file.reset(std::fopen(out_path.c_str(), "w"));
-        if (!file) {
-            throw input_error(
-                "--out: cannot open '" + out_path + "' for writing: " + std::strerror(errno));
-        }
-        out = file.get();
-    }
+    const auto file = harbour::cli::open_output(out_path, "out");
+    std::FILE* out = file.get();
     std::fputs("experiment,condition,t_s,u_mps,rpm\n", out);
     for (const auto& s : all) {
         for (const auto& x : s.data) {
@@ -255,6 +247,7 @@ int run_speed_cut(int argc, char** argv)
         }
     }
     // The numbers the picture shows, on stderr: speed 10 s and 30 s after the cut.
+    harbour::cli::finish_output(out, out_path);
     for (const auto& s : all) {
         double u0 = 0, u10 = 0, u30 = 0;
         for (const auto& x : s.data) {
