@@ -177,12 +177,25 @@ void writer::track(std::int64_t run_id, int stream, std::int64_t step)
     }
 }
 
-void writer::add_state(const state_row& s, const std::string& vessel_id)
+void writer::insert_sample(statement& insert, std::int64_t run_id, const std::string& vessel_id,
+    int stream, std::int64_t step, std::int64_t& added)
 {
     begin_batch();
-    ensure_run(s.run_id, vessel_id);
+    ensure_run(run_id, vessel_id);
     // Before the insert: the first sample of a stream looks up what is already logged.
-    track(s.run_id, stream_states, s.step);
+    track(run_id, stream, step);
+    insert.run();
+    if (db_.changes() == 0) {
+        ++counters_.duplicates;
+    } else {
+        ++added;
+    }
+    dirty_runs_.insert(run_id);
+    after_add();
+}
+
+void writer::add_state(const state_row& s, const std::string& vessel_id)
+{
     insert_state_.bind(1, s.run_id)
         .bind(2, s.step)
         .bind(3, s.t)
@@ -192,44 +205,23 @@ void writer::add_state(const state_row& s, const std::string& vessel_id)
         .bind(7, s.u)
         .bind(8, s.v)
         .bind(9, s.r);
-    insert_state_.run();
-    if (db_.changes() == 0) {
-        ++counters_.duplicates;
-    } else {
-        ++counters_.states;
-    }
-    dirty_runs_.insert(s.run_id);
-    after_add();
+    insert_sample(insert_state_, s.run_id, vessel_id, stream_states, s.step, counters_.states);
 }
 
 void writer::add_command(const command_row& c, const std::string& vessel_id)
 {
-    begin_batch();
-    ensure_run(c.run_id, vessel_id);
-    // Before the insert: the first sample of a stream looks up what is already logged.
-    track(c.run_id, stream_commands, c.step);
     insert_command_.bind(1, c.run_id)
         .bind(2, c.step)
         .bind(3, c.t)
         .bind(4, c.rudder)
         .bind(5, c.rpm)
         .bind(6, std::string_view(c.source));
-    insert_command_.run();
-    if (db_.changes() == 0) {
-        ++counters_.duplicates;
-    } else {
-        ++counters_.commands;
-    }
-    dirty_runs_.insert(c.run_id);
-    after_add();
+    insert_sample(
+        insert_command_, c.run_id, vessel_id, stream_commands, c.step, counters_.commands);
 }
 
 void writer::add_wave(const wave_row& w, const std::string& vessel_id)
 {
-    begin_batch();
-    ensure_run(w.run_id, vessel_id);
-    // Before the insert: the first sample of a stream looks up what is already logged.
-    track(w.run_id, stream_waves, w.step);
     insert_wave_.bind(1, w.run_id)
         .bind(2, w.step)
         .bind(3, w.t)
@@ -239,14 +231,7 @@ void writer::add_wave(const wave_row& w, const std::string& vessel_id)
         .bind(7, w.eta_surge_m)
         .bind(8, w.eta_sway_m)
         .bind(9, w.eta_yaw_rad);
-    insert_wave_.run();
-    if (db_.changes() == 0) {
-        ++counters_.duplicates;
-    } else {
-        ++counters_.waves;
-    }
-    dirty_runs_.insert(w.run_id);
-    after_add();
+    insert_sample(insert_wave_, w.run_id, vessel_id, stream_waves, w.step, counters_.waves);
 }
 
 void writer::add_event(const event_row& e, const std::string& vessel_id)

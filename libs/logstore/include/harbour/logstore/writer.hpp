@@ -81,6 +81,10 @@ private:
     void commit();
     void refresh_run(std::int64_t run_id);
     void track(std::int64_t run_id, int stream, std::int64_t step);
+    // The shared part of add_state/add_command/add_wave, with `insert` already bound: batch,
+    // run row, gap tracking (before the insert), insert, duplicate or `added` count.
+    void insert_sample(statement& insert, std::int64_t run_id, const std::string& vessel_id,
+        int stream, std::int64_t step, std::int64_t& added);
 
     database db_;
     writer_options options_;
