@@ -591,7 +591,11 @@ int run_train(int argc, char** argv)
         auto list = [](const std::vector<std::int64_t>& ids) {
             std::string out;
             for (auto id : ids) {
-                out += (out.empty() ? "" : ",") + std::to_string(id);
+                // Two appends, not "," + to_string(): GCC 12 warns falsely (-Wrestrict).
+                if (!out.empty()) {
+                    out += ',';
+                }
+                out += std::to_string(id);
             }
             return out;
         };

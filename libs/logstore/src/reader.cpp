@@ -175,7 +175,11 @@ std::vector<dataset_row> reader::dataset(
         // carray is not in stock SQLite; the ids are integers, so inline them.
         sql += " AND s.run_id IN (";
         for (std::size_t i = 0; i < run_ids.size(); ++i) {
-            sql += (i ? "," : "") + std::to_string(run_ids[i]);
+            // Two appends, not "," + to_string(): GCC 12 warns falsely (-Wrestrict) on the latter.
+            if (i != 0) {
+                sql += ',';
+            }
+            sql += std::to_string(run_ids[i]);
         }
         sql += ")";
     }

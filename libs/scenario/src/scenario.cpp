@@ -138,7 +138,10 @@ scenario read(const config::toml_document& doc, const std::string& base_dir)
             }
             for (const auto seen : s.conditions) {
                 if (seen == c) {
-                    head.fail("conditions", "'" + std::string(name) + "' is listed twice");
+                    // Appends, not "'" + std::string: GCC 12 warns falsely (-Wrestrict) there.
+                    std::string what(1, '\'');
+                    what.append(name).append("' is listed twice");
+                    head.fail("conditions", what);
                 }
             }
             s.conditions.push_back(c);
