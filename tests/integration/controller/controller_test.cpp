@@ -2,13 +2,14 @@
 // loopback, one DDS domain per case (70–76); a test-side participant plays the CLI (DockingGoal,
 // RunControl, ModelUpdate) and records what the processes publish.
 
+#include "cli_harness.hpp"
 #include "harbour/ann/features.hpp"
 #include "harbour/ann/fit.hpp"
 #include "harbour/ann/model.hpp"
 #include "harbour/dataset/dataset.hpp"
 #include "harbour/dds/dds.hpp"
 #include "harbour/logstore/reader.hpp"
-#include "process.hpp"
+#include "test_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,35 +21,20 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace ann = harbour::ann;
 namespace dds = harbour::dds;
-using harbour::controller_test::process;
+using harbour::test::deg;
 using namespace std::chrono_literals;
 using steady = std::chrono::steady_clock;
 
 namespace {
 
-constexpr double deg = std::numbers::pi / 180.0;
 const std::string vessel = "boat1";
-
-std::string out_path(const std::string& name)
-{
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return std::string(HARBOUR_TEST_OUT_DIR) + "/" + info->name() + "_" + name;
-}
-
-std::unique_ptr<process> start(
-    const char* exe, const std::string& log_name, int domain, std::vector<std::string> extra = {})
-{
-    std::vector<std::string> argv{exe, "--domain", std::to_string(domain)};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return std::make_unique<process>(argv, out_path(log_name + ".log"));
-}
+const harbour::test::suite_files suite(HARBOUR_TEST_OUT_DIR);
 
 // A model that ignores its inputs: W = 0, so it commands the output scaler's mean.
 ann::model constant_model(double rudder_rad, double rpm)
@@ -91,79 +77,28 @@ std::string write_file(const std::string& path, const std::string& text)
     return path;
 }
 
-struct run_spec {
-    std::uint32_t run_id = 1;
-    double heading_deg = 0;
-    double u0 = 0; // initial surge (m/s)
-    harbour_msg_StepMode mode = harbour_msg_MODE_LOCKSTEP;
-    double time_limit_s = 400;
-    double step_timeout_s = 5.0;
-    std::string commander = "controller";
+// The controller's runs: it is the commander, and a step may wait 5 s for its answer.
+struct run_spec : harbour::test::run_spec {
+    run_spec()
+    {
+        step_timeout_s = 5.0;
+        commander = "controller";
+    }
 };
 
-// The CLI's side of the protocol plus recorders of states, commands and events.
-class harness {
+// The CLI's side of the protocol plus ModelUpdate, and recorders of the commands. Each wait for
+// samples is cut at 50 ms.
+class harness : public harbour::test::cli_harness {
 public:
     explicit harness(int domain)
-        : pp_(domain)
-        , t_goal_(pp_)
-        , t_control_(pp_)
-        , t_event_(pp_)
-        , t_state_(pp_)
-        , t_command_(pp_)
-        , t_update_(pp_)
-        , w_goal_(pp_, t_goal_, dds::qos::latched())
-        , w_control_(pp_, t_control_, dds::qos::latched())
-        , w_update_(pp_, t_update_, dds::qos::latched())
-        , r_event_(pp_, t_event_, dds::qos::events())
-        , r_state_(pp_, t_state_, dds::qos::state_stream())
-        , r_command_(pp_, t_command_, dds::qos::state_stream())
-        , c_event_(r_event_)
-        , c_state_(r_state_)
+        : cli_harness(domain, 50ms)
+        , t_command_(participant())
+        , t_update_(participant())
+        , w_update_(participant(), t_update_, dds::qos::latched())
+        , r_command_(participant(), t_command_, dds::qos::state_stream())
         , c_command_(r_command_)
-        , ws_(pp_)
     {
-        ws_.attach(c_event_, 1);
-        ws_.attach(c_state_, 2);
-        ws_.attach(c_command_, 3);
-    }
-
-    void start(const run_spec& r)
-    {
-        harbour_msg_DockingGoal g{};
-        dds::set_string(g.vessel_id, vessel);
-        g.run_id = r.run_id;
-        g.x = 75.0;
-        g.y = 35.0;
-        g.psi = 15.0 * deg;
-        g.tolerance = 0.05;
-        w_goal_.write(g);
-        harbour_msg_RunControl c{};
-        dds::set_string(c.vessel_id, vessel);
-        c.run_id = r.run_id;
-        c.action = harbour_msg_ACTION_START;
-        c.psi0 = r.heading_deg * deg;
-        c.u0 = r.u0;
-        c.condition = harbour_msg_CONDITION_CALM;
-        dds::set_string(c.waves.model, "calm");
-        c.seed = 1;
-        c.dt = 0.1;
-        c.substeps = 10;
-        c.mode = r.mode;
-        c.warp = 1.0;
-        c.time_limit_s = r.time_limit_s;
-        c.step_timeout_s = r.step_timeout_s;
-        dds::set_string(c.commander, r.commander);
-        w_control_.write(c);
-    }
-
-    void stop(std::uint32_t run_id)
-    {
-        harbour_msg_RunControl c{};
-        dds::set_string(c.vessel_id, vessel);
-        c.run_id = run_id;
-        c.action = harbour_msg_ACTION_STOP;
-        w_control_.write(c);
+        watch(c_command_, 3);
     }
 
     void publish_model(const std::string& model_id, std::uint32_t version, const std::string& text)
@@ -181,7 +116,7 @@ public:
     void fake_state(std::uint32_t run, long long step, std::chrono::nanoseconds age)
     {
         if (!w_state_) {
-            w_state_.emplace(pp_, t_state_, dds::qos::state_stream());
+            w_state_.emplace(participant(), state_topic(), dds::qos::state_stream());
         }
         harbour_msg_ShipState s{};
         dds::set_string(s.vessel_id, vessel);
@@ -195,47 +130,15 @@ public:
     bool wait_state_reader(std::chrono::nanoseconds timeout)
     {
         if (!w_state_) {
-            w_state_.emplace(pp_, t_state_, dds::qos::state_stream());
+            w_state_.emplace(participant(), state_topic(), dds::qos::state_stream());
         }
         return w_state_->wait_for_readers(1, timeout);
-    }
-
-    template <class P> bool pump_until(P pred, std::chrono::milliseconds timeout)
-    {
-        const auto deadline = steady::now() + timeout;
-        for (;;) {
-            drain();
-            if (pred()) {
-                return true;
-            }
-            const auto now = steady::now();
-            if (now >= deadline) {
-                return false;
-            }
-            ws_.wait(std::min<std::chrono::nanoseconds>(deadline - now, 50ms));
-        }
-    }
-
-    std::optional<harbour_msg_RunEvent> terminal(std::uint32_t run) const
-    {
-        for (const auto& e : events_) {
-            if (e.run_id == run && e.kind != harbour_msg_EVENT_STARTED) {
-                return e;
-            }
-        }
-        return std::nullopt;
-    }
-    std::optional<harbour_msg_RunEvent> wait_terminal(
-        std::uint32_t run, std::chrono::milliseconds timeout)
-    {
-        pump_until([&] { return terminal(run).has_value(); }, timeout);
-        return terminal(run);
     }
 
     // Samples of one run by step (a repeated step would show up as a count > 1).
     std::map<long long, std::vector<harbour_msg_ShipState>> states(std::uint32_t run) const
     {
-        return by_step(states_, run);
+        return by_step(all_states(), run);
     }
     std::map<long long, std::vector<harbour_msg_ShipCommand>> commands(std::uint32_t run) const
     {
@@ -244,7 +147,7 @@ public:
     long long last_state_step(std::uint32_t run) const
     {
         long long k = -1;
-        for (const auto& s : states_) {
+        for (const auto& s : all_states()) {
             if (s.run_id == run) {
                 k = std::max<long long>(k, s.step);
             }
@@ -256,40 +159,27 @@ private:
     template <class T>
     static std::map<long long, std::vector<T>> by_step(const std::vector<T>& all, std::uint32_t run)
     {
-        std::map<long long, std::vector<T>> out;
+        std::map<long long, std::vector<T>> steps;
         for (const auto& s : all) {
             if (s.run_id == run) {
-                out[s.step].push_back(s);
+                steps[s.step].push_back(s);
             }
         }
-        return out;
+        return steps;
     }
 
-    void drain()
+    void drain() override
     {
-        r_event_.take(events_);
-        r_state_.take(states_);
+        cli_harness::drain();
         r_command_.take(commands_);
     }
 
-    dds::participant pp_;
-    dds::topic<harbour_msg_DockingGoal> t_goal_;
-    dds::topic<harbour_msg_RunControl> t_control_;
-    dds::topic<harbour_msg_RunEvent> t_event_;
-    dds::topic<harbour_msg_ShipState> t_state_;
     dds::topic<harbour_msg_ShipCommand> t_command_;
     dds::topic<harbour_msg_ModelUpdate> t_update_;
-    dds::writer<harbour_msg_DockingGoal> w_goal_;
-    dds::writer<harbour_msg_RunControl> w_control_;
     dds::writer<harbour_msg_ModelUpdate> w_update_;
     std::optional<dds::writer<harbour_msg_ShipState>> w_state_;
-    dds::reader<harbour_msg_RunEvent> r_event_;
-    dds::reader<harbour_msg_ShipState> r_state_;
     dds::reader<harbour_msg_ShipCommand> r_command_;
-    dds::read_condition c_event_, c_state_, c_command_;
-    dds::waitset ws_;
-    std::vector<harbour_msg_RunEvent> events_;
-    std::vector<harbour_msg_ShipState> states_;
+    dds::read_condition c_command_;
     std::vector<harbour_msg_ShipCommand> commands_;
 };
 
@@ -325,14 +215,14 @@ std::optional<harbour::logstore::run_info> wait_logged(
 TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
 {
     constexpr int domain = 70;
-    const std::string db = out_path("campaign.db");
+    const std::string db = suite.path("campaign.db");
     std::filesystem::remove(db);
     std::filesystem::remove(db + "-wal");
     std::filesystem::remove(db + "-shm");
-    auto logger = start(HARBOUR_LOGGER_EXE, "logger", domain, {"--db", db});
+    auto logger = suite.start(HARBOUR_LOGGER_EXE, "logger", domain, {"--db", db});
     // Step 0 waits for the commander, the logger and this harness.
-    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "3"});
-    auto pilot = start(HARBOUR_PILOT_EXE, "pilot", domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "3"});
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
     harness h(domain);
 
     const std::vector<double> headings{-60, -30, 0, 30, 60};
@@ -384,10 +274,11 @@ TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
     m.targets = ann::target_quantities();
     m.metrics = {{"train_mse", ev.train_mse}};
     m.provenance = {{"data", harbour::dataset::data_json(samples, sel)}, {"epochs", o.epochs}};
-    const std::string model_path = out_path("model.json");
+    const std::string model_path = suite.path("model.json");
     ann::save_model(m, model_path);
 
-    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model_path});
+    auto controller
+        = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model_path});
     std::printf("campaign of %zu runs %.1f s wall, %lld samples; training %s, %d epochs: %.2f s "
                 "(mse %.4f)\n",
         headings.size(), campaign_s, static_cast<long long>(samples.x.cols()),
@@ -447,9 +338,9 @@ TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
 TEST(controller, hot_swap_mid_run_misses_no_step)
 {
     constexpr int domain = 71;
-    const std::string a = write_file(out_path("a.json"), ann::to_text(constant_model(0.0, 400)));
-    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
-    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", a});
+    const std::string a = write_file(suite.path("a.json"), ann::to_text(constant_model(0.0, 400)));
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", a});
     harness h(domain);
     run_spec r;
     r.time_limit_s = 100000; // ended by STOP
@@ -540,8 +431,8 @@ TEST(controller, late_joiner_takes_the_latched_model_update)
     constexpr int domain = 76;
     harness h(domain);
     h.publish_model("latched", 4, ann::to_text(constant_model(-0.05, 350)));
-    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
-    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain);
     ASSERT_TRUE(controller->wait_output("ModelUpdate 'latched' v4 accepted", 10s))
         << controller->output();
     run_spec r;
@@ -568,9 +459,10 @@ TEST(controller, late_joiner_takes_the_latched_model_update)
 TEST(controller, killed_controller_in_real_time_puts_the_plant_at_rpm_0)
 {
     constexpr int domain = 72;
-    const std::string model = write_file(out_path("m.json"), ann::to_text(constant_model(0, 600)));
-    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain);
-    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model});
+    const std::string model
+        = write_file(suite.path("m.json"), ann::to_text(constant_model(0, 600)));
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model});
     harness h(domain);
     run_spec r;
     r.mode = harbour_msg_MODE_REALTIME;
@@ -606,8 +498,8 @@ TEST(controller, stale_state_in_real_time_gets_rpm_0)
 {
     constexpr int domain = 73;
     const std::string model
-        = write_file(out_path("m.json"), ann::to_text(constant_model(0.1, 500)));
-    auto controller = start(
+        = write_file(suite.path("m.json"), ann::to_text(constant_model(0.1, 500)));
+    auto controller = suite.start(
         HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model, "--stale-after", "0.5"});
     harness h(domain);
     ASSERT_TRUE(h.wait_state_reader(10s));
@@ -641,9 +533,9 @@ TEST(controller, non_finite_output_faults_with_rpm_0)
     auto m = constant_model(0.0, 400);
     m.input_scaler.scale(0) = 1e-300; // x standardised to ~1e300·x, …
     m.network.layers()[0].weights(1, 0) = 1e300; // … times 1e300: inf once x ≠ 0
-    const std::string model = write_file(out_path("m.json"), ann::to_text(m));
-    auto plant = start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
-    auto controller = start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model});
+    const std::string model = write_file(suite.path("m.json"), ann::to_text(m));
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model});
     harness h(domain);
     h.start(run_spec{});
     const auto e = h.wait_terminal(1, 20s);
@@ -679,20 +571,21 @@ TEST(controller, bad_model_or_flag_exits_2_with_one_clear_line)
         std::string expect;
     };
     const std::vector<bad_case> cases{
-        {{"--model", out_path("missing.json")}, "cannot read model file"},
-        {{"--model", write_file(out_path("truncated.json"), good.substr(0, good.size() / 2))},
+        {{"--model", suite.path("missing.json")}, "cannot read model file"},
+        {{"--model", write_file(suite.path("truncated.json"), good.substr(0, good.size() / 2))},
             "truncated or corrupt JSON"},
-        {{"--model", write_file(out_path("garbage.json"), "\x01\x02 not json")}, "corrupt"},
-        {{"--model", write_file(out_path("lidar.json"), ann::to_text(lidar))},
+        {{"--model", write_file(suite.path("garbage.json"), "\x01\x02 not json")}, "corrupt"},
+        {{"--model", write_file(suite.path("lidar.json"), ann::to_text(lidar))},
             "the state cannot supply this model's inputs: unknown feature set 'lidar'"},
-        {{"--model", write_file(out_path("renamed.json"), ann::to_text(renamed))}, "heading [deg]"},
+        {{"--model", write_file(suite.path("renamed.json"), ann::to_text(renamed))},
+            "heading [deg]"},
         {{"--stale-after", "-1"}, "--stale-after"},
         {{"--name", ""}, "--name"},
         {{"--frobnicate"}, "frobnicate"},
-        {{"--config", out_path("no-ship.toml")}, "no-ship.toml"},
+        {{"--config", suite.path("no-ship.toml")}, "no-ship.toml"},
     };
     for (const auto& c : cases) {
-        auto p = start(HARBOUR_CONTROLLER_EXE, "bad", domain, c.args);
+        auto p = suite.start(HARBOUR_CONTROLLER_EXE, "bad", domain, c.args);
         const auto status = p->wait_exit(10s);
         const std::string out = p->output();
         ASSERT_TRUE(status.has_value()) << c.args.back();

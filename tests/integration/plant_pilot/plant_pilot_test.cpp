@@ -1,8 +1,9 @@
 // The run protocol across real processes: harbour-plant and harbour-pilot started as children,
 // a test-side participant publishing DockingGoal + RunControl as the CLI does.
 
-#include "child_process.hpp"
+#include "cli_harness.hpp"
 #include "harbour/dds/dds.hpp"
+#include "test_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,80 +11,40 @@
 #include <cmath>
 #include <csignal>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace dds = harbour::dds;
 using harbour::test::child_process;
+using harbour::test::deg;
 using namespace std::chrono_literals;
 using steady = std::chrono::steady_clock;
 
 namespace {
 
-constexpr double deg = std::numbers::pi / 180.0;
+const harbour::test::suite_files suite(HARBOUR_TEST_OUT_DIR);
 
-std::string out_path(const std::string& name)
-{
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return std::string(HARBOUR_TEST_OUT_DIR) + "/" + info->name() + "_" + name + ".log";
-}
-
-std::unique_ptr<child_process> start_plant(int domain, std::vector<std::string> extra = {})
-{
-    std::vector<std::string> argv{HARBOUR_PLANT_EXE, "--domain", std::to_string(domain)};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return std::make_unique<child_process>(argv, out_path("plant"));
-}
-
-std::unique_ptr<child_process> start_pilot(int domain, std::vector<std::string> extra = {})
-{
-    std::vector<std::string> argv{HARBOUR_PILOT_EXE, "--domain", std::to_string(domain)};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return std::make_unique<child_process>(argv, out_path("pilot"));
-}
-
-struct run_spec {
-    std::string vessel = "boat1";
-    std::uint32_t run_id = 1;
-    double heading_deg = 0;
-    double u0 = 0; // initial surge (m/s)
-    harbour_msg_StepMode mode = harbour_msg_MODE_LOCKSTEP;
-    double warp = 1.0;
-    double time_limit_s = 400;
-    double step_timeout_s = 2.0;
-    std::string commander = "pilot";
+// A run as the pilot flies it by default, in calm water or (waves) in regular waves.
+struct run_spec : harbour::test::run_spec {
     bool waves = false;
 };
 
-// The CLI's side of the protocol, with readers that record what the processes said.
-class harness {
+// The CLI's side of the protocol; the test may also play the commander and the wave provider.
+class harness : public harbour::test::cli_harness {
 public:
     explicit harness(int domain, bool with_command_writer = false)
-        : pp_(domain)
-        , t_goal_(pp_)
-        , t_control_(pp_)
-        , t_event_(pp_)
-        , t_state_(pp_)
-        , t_command_(pp_)
-        , w_goal_(pp_, t_goal_, dds::qos::latched())
-        , w_control_(pp_, t_control_, dds::qos::latched())
-        , r_event_(pp_, t_event_, dds::qos::events())
-        , r_state_(pp_, t_state_, dds::qos::state_stream())
-        , c_event_(r_event_)
-        , c_state_(r_state_)
-        , ws_(pp_)
+        : cli_harness(domain)
+        , t_command_(participant())
+        , t_wave_(participant())
     {
-        ws_.attach(c_event_, 1);
-        ws_.attach(c_state_, 2);
         if (with_command_writer) {
-            w_command_.emplace(pp_, t_command_, dds::qos::state_stream());
+            w_command_.emplace(participant(), t_command_, dds::qos::state_stream());
         }
     }
 
     // Makes this participant a wave provider as well.
-    void provide_waves() { w_wave_.emplace(pp_, t_wave_, dds::qos::state_stream()); }
+    void provide_waves() { w_wave_.emplace(participant(), t_wave_, dds::qos::state_stream()); }
 
     void wave(const std::string& vessel, std::uint32_t run, long long step, double x_n,
         double eta_surge_m)
@@ -99,31 +60,12 @@ public:
 
     void start(const run_spec& r)
     {
-        harbour_msg_DockingGoal g{};
-        dds::set_string(g.vessel_id, r.vessel);
-        g.run_id = r.run_id;
-        g.x = 75.0;
-        g.y = 35.0;
-        g.psi = 15.0 * deg;
-        g.tolerance = 0.05;
-        w_goal_.write(g);
-        harbour_msg_RunControl c{};
-        dds::set_string(c.vessel_id, r.vessel);
-        c.run_id = r.run_id;
-        c.action = harbour_msg_ACTION_START;
-        c.psi0 = r.heading_deg * deg;
-        c.u0 = r.u0;
-        c.condition = r.waves ? harbour_msg_CONDITION_WAVES : harbour_msg_CONDITION_CALM;
-        dds::set_string(c.waves.model, r.waves ? "regular" : "calm");
-        c.seed = 1;
-        c.dt = 0.1;
-        c.substeps = 10;
-        c.mode = r.mode;
-        c.warp = r.warp;
-        c.time_limit_s = r.time_limit_s;
-        c.step_timeout_s = r.step_timeout_s;
-        dds::set_string(c.commander, r.commander);
-        w_control_.write(c);
+        cli_harness::start(r, [&](harbour_msg_RunControl& c) {
+            if (r.waves) {
+                c.condition = harbour_msg_CONDITION_WAVES;
+                dds::set_string(c.waves.model, "regular");
+            }
+        });
     }
 
     void command(
@@ -138,79 +80,16 @@ public:
         w_command_->write(c);
     }
 
-    // Pumps the readers until pred() holds or the timeout passes.
-    template <class P> bool pump_until(P pred, std::chrono::milliseconds timeout)
-    {
-        const auto deadline = steady::now() + timeout;
-        for (;;) {
-            drain();
-            if (pred()) {
-                return true;
-            }
-            const auto now = steady::now();
-            if (now >= deadline) {
-                return false;
-            }
-            ws_.wait(deadline - now);
-        }
-    }
-
-    std::optional<harbour_msg_RunEvent> terminal(const std::string& vessel, std::uint32_t run) const
-    {
-        for (const auto& e : events_) {
-            if (dds::get_string(e.vessel_id) == vessel && e.run_id == run
-                && e.kind != harbour_msg_EVENT_STARTED) {
-                return e;
-            }
-        }
-        return std::nullopt;
-    }
-
-    std::optional<harbour_msg_RunEvent> wait_terminal(
-        const std::string& vessel, std::uint32_t run, std::chrono::milliseconds timeout)
-    {
-        pump_until([&] { return terminal(vessel, run).has_value(); }, timeout);
-        return terminal(vessel, run);
-    }
-
     std::vector<harbour_msg_ShipState> states(const std::string& vessel, std::uint32_t run) const
     {
-        std::vector<harbour_msg_ShipState> out;
-        for (const auto& s : states_) {
-            if (dds::get_string(s.vessel_id) == vessel && s.run_id == run) {
-                out.push_back(s);
-            }
-        }
-        return out;
+        return of_run(all_states(), run, vessel);
     }
-
-    const std::vector<harbour_msg_RunEvent>& events() const { return events_; }
 
 private:
-    void drain()
-    {
-        r_event_.take(events_);
-        r_state_.take(states_);
-    }
-
-    dds::participant pp_;
-    dds::topic<harbour_msg_DockingGoal> t_goal_;
-    dds::topic<harbour_msg_RunControl> t_control_;
-    dds::topic<harbour_msg_RunEvent> t_event_;
-    dds::topic<harbour_msg_ShipState> t_state_;
     dds::topic<harbour_msg_ShipCommand> t_command_;
-    dds::topic<harbour_msg_WaveForce> t_wave_{pp_};
-    dds::writer<harbour_msg_DockingGoal> w_goal_;
-    dds::writer<harbour_msg_RunControl> w_control_;
-    dds::reader<harbour_msg_RunEvent> r_event_;
-    dds::reader<harbour_msg_ShipState> r_state_;
+    dds::topic<harbour_msg_WaveForce> t_wave_;
     std::optional<dds::writer<harbour_msg_ShipCommand>> w_command_;
     std::optional<dds::writer<harbour_msg_WaveForce>> w_wave_;
-    dds::read_condition c_event_;
-    dds::read_condition c_state_;
-    dds::waitset ws_;
-    std::vector<harbour_msg_RunEvent> events_;
-    std::vector<harbour_msg_ShipState> states_;
 };
 
 } // namespace
@@ -218,8 +97,9 @@ private:
 TEST(plant_pilot, calm_campaign_docks_all_13_headings)
 {
     constexpr int domain = 20;
-    auto plant = start_plant(domain, {"--min-state-readers", "2"}); // pilot + this test
-    auto pilot = start_pilot(domain);
+    // Step 0 waits for two state readers: the pilot and this test.
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
     harness h(domain);
     const auto t0 = steady::now();
     std::uint32_t run = 0;
@@ -270,8 +150,8 @@ TEST(plant_pilot, calm_campaign_docks_all_13_headings)
 TEST(plant_pilot, killed_pilot_in_lockstep_aborts_naming_it)
 {
     constexpr int domain = 21;
-    auto plant = start_plant(domain);
-    auto pilot = start_pilot(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
     harness h(domain);
     run_spec r;
     r.step_timeout_s = 1.0;
@@ -303,8 +183,8 @@ TEST(plant_pilot, killed_pilot_in_lockstep_aborts_naming_it)
 TEST(plant_pilot, killed_pilot_in_real_time_gives_rpm_0_via_liveliness)
 {
     constexpr int domain = 22;
-    auto plant = start_plant(domain);
-    auto pilot = start_pilot(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
     harness h(domain);
     run_spec r;
     r.mode = harbour_msg_MODE_REALTIME;
@@ -348,7 +228,7 @@ TEST(plant_pilot, killed_pilot_in_real_time_gives_rpm_0_via_liveliness)
 TEST(plant_pilot, stale_command_in_real_time_gives_rpm_0)
 {
     constexpr int domain = 29;
-    auto plant = start_plant(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
     harness h(domain, true); // the test is a commander that goes quiet (its writer stays alive)
     run_spec r;
     r.commander = "test";
@@ -375,7 +255,7 @@ TEST(plant_pilot, stale_command_in_real_time_gives_rpm_0)
 TEST(plant_pilot, non_finite_command_is_rejected_and_counted)
 {
     constexpr int domain = 23;
-    auto plant = start_plant(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
     harness h(domain, true); // the test is the commander
     run_spec r;
     r.commander = "test";
@@ -411,7 +291,7 @@ TEST(plant_pilot, non_finite_command_is_rejected_and_counted)
 TEST(plant_pilot, waves_wait_for_wave_force_and_use_it)
 {
     constexpr int domain = 27;
-    auto plant = start_plant(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
     harness h(domain, true); // commander and wave provider
     h.provide_waves();
     run_spec r;
@@ -455,8 +335,8 @@ TEST(plant_pilot, waves_wait_for_wave_force_and_use_it)
 TEST(plant_pilot, two_vessels_at_once)
 {
     constexpr int domain = 24;
-    auto plant = start_plant(domain);
-    auto pilot = start_pilot(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
     harness h(domain);
     run_spec a;
     a.vessel = "alpha";
@@ -480,8 +360,8 @@ TEST(plant_pilot, two_vessels_at_once)
 TEST(plant_pilot, superseding_start_and_stop)
 {
     constexpr int domain = 25;
-    auto plant = start_plant(domain);
-    auto pilot = start_pilot(domain);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
     harness h(domain);
     run_spec r1;
     r1.run_id = 1;
@@ -516,7 +396,7 @@ TEST(plant_pilot, flags_files_and_signals)
     for (const char* exe : {HARBOUR_PLANT_EXE, HARBOUR_PILOT_EXE}) {
         const std::string prog = std::string(exe).substr(std::string(exe).rfind('/') + 1);
         {
-            child_process p({exe, "--help"}, out_path("help"));
+            child_process p({exe, "--help"}, suite.path("help.log"));
             EXPECT_EQ(p.wait_exit(5s), 0);
             EXPECT_NE(p.output().find("--domain"), std::string::npos);
             EXPECT_NE(p.output().find("--log-level"), std::string::npos);
@@ -532,13 +412,13 @@ TEST(plant_pilot, flags_files_and_signals)
         for (const auto& args : bad) {
             std::vector<std::string> argv{exe};
             argv.insert(argv.end(), args.begin(), args.end());
-            child_process p(argv, out_path("bad"));
+            child_process p(argv, suite.path("bad.log"));
             EXPECT_EQ(p.wait_exit(5s), 2) << prog << " " << args[0];
             const std::string out = p.output();
             EXPECT_EQ(out.rfind(prog + ": ", 0), 0u) << out;
             EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
         }
-        child_process p({exe, "--domain", "26"}, out_path("term"));
+        child_process p({exe, "--domain", "26"}, suite.path("term.log"));
         ASSERT_TRUE(p.wait_output("on domain 26", 10s)) << p.output();
         p.signal(SIGTERM);
         EXPECT_EQ(p.wait_exit(5s), 0) << p.output();

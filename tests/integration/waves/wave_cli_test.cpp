@@ -4,7 +4,7 @@
 // its own process, logs wave forces that `harbour export` writes as columns; bad input exits 2.
 
 #include "harbour/waves/models.hpp"
-#include "process.hpp"
+#include "test_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@
 
 namespace fs = std::filesystem;
 namespace waves = harbour::waves;
-using harbour::waves::test::process;
+using harbour::test::child_process;
 using namespace std::chrono_literals;
 
 namespace {
@@ -47,7 +47,7 @@ result harbour_cli(const std::vector<std::string>& args, const std::string& dir,
 {
     std::vector<std::string> argv{HARBOUR_CLI_EXE};
     argv.insert(argv.end(), args.begin(), args.end());
-    process p(argv, dir + "/" + args.front() + ".log");
+    child_process p(argv, dir + "/" + args.front() + ".log");
     const auto status = p.wait_exit(timeout);
     return {status.value_or(-1), p.output()};
 }

@@ -3,10 +3,11 @@
 // the provider's answers are the wave model's, a killed provider aborts the run naming it, bad
 // parameters end the run FAULT with the reason, and the executable's flags and signals behave.
 
+#include "cli_harness.hpp"
 #include "harbour/dds/dds.hpp"
 #include "harbour/wave_node/wave_message.hpp"
 #include "harbour/waves/models.hpp"
-#include "process.hpp"
+#include "test_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,137 +16,51 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace dds = harbour::dds;
 namespace waves = harbour::waves;
-using harbour::waves::test::process;
+using harbour::test::child_process;
+using harbour::test::deg;
 using namespace std::chrono_literals;
 using steady = std::chrono::steady_clock;
 
 namespace {
 
-constexpr double deg = std::numbers::pi / 180.0;
+const harbour::test::suite_files suite(HARBOUR_TEST_OUT_DIR);
 
-std::string log_path(const std::string& name)
-{
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return std::string(HARBOUR_TEST_OUT_DIR) + "/" + info->name() + "_" + name + ".log";
-}
-
-std::unique_ptr<process> start(
-    const char* exe, const std::string& name, int domain, std::vector<std::string> extra = {})
-{
-    std::vector<std::string> argv{exe, "--domain", std::to_string(domain)};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    return std::make_unique<process>(argv, log_path(name));
-}
-
-// The CLI's side of the protocol, recording events, states and wave forces.
-class harness {
+// The CLI's side of the protocol, recording wave forces as well.
+class harness : public harbour::test::cli_harness {
 public:
     explicit harness(int domain)
-        : pp_(domain)
-        , t_goal_(pp_)
-        , t_control_(pp_)
-        , t_event_(pp_)
-        , t_state_(pp_)
-        , t_wave_(pp_)
-        , w_goal_(pp_, t_goal_, dds::qos::latched())
-        , w_control_(pp_, t_control_, dds::qos::latched())
-        , r_event_(pp_, t_event_, dds::qos::events())
-        , r_state_(pp_, t_state_, dds::qos::state_stream())
-        , r_wave_(pp_, t_wave_, dds::qos::state_stream())
-        , c_event_(r_event_)
-        , c_state_(r_state_)
+        : cli_harness(domain)
+        , t_wave_(participant())
+        , r_wave_(participant(), t_wave_, dds::qos::state_stream())
         , c_wave_(r_wave_)
-        , ws_(pp_)
     {
-        ws_.attach(c_event_, 1);
-        ws_.attach(c_state_, 2);
-        ws_.attach(c_wave_, 3);
+        watch(c_wave_, 3);
     }
 
     void start_run(std::uint32_t run_id, double heading_deg, const waves::wave_params& p,
         bool in_waves = true, double step_timeout_s = 2.0, double tolerance = 0.10)
     {
-        harbour_msg_DockingGoal g{};
-        dds::set_string(g.vessel_id, "boat1");
-        g.run_id = run_id;
-        g.x = 75.0;
-        g.y = 35.0;
-        g.psi = 15.0 * deg;
-        g.tolerance = tolerance;
-        w_goal_.write(g);
-        harbour_msg_RunControl c{};
-        dds::set_string(c.vessel_id, "boat1");
-        c.run_id = run_id;
-        c.action = harbour_msg_ACTION_START;
-        c.psi0 = heading_deg * deg;
-        c.condition = in_waves ? harbour_msg_CONDITION_WAVES : harbour_msg_CONDITION_CALM;
-        harbour::wave_node::to_message(p, waves::hull_box{}, c.waves);
-        c.seed = p.seed;
-        c.dt = 0.1;
-        c.substeps = 10;
-        c.mode = harbour_msg_MODE_LOCKSTEP;
-        c.warp = 1.0;
-        c.time_limit_s = 400.0;
-        c.step_timeout_s = step_timeout_s;
-        dds::set_string(c.commander, "pilot");
-        w_control_.write(c);
+        harbour::test::run_spec r;
+        r.run_id = run_id;
+        r.heading_deg = heading_deg;
+        r.step_timeout_s = step_timeout_s;
+        r.tolerance = tolerance;
+        start(r, [&](harbour_msg_RunControl& c) {
+            c.condition = in_waves ? harbour_msg_CONDITION_WAVES : harbour_msg_CONDITION_CALM;
+            harbour::wave_node::to_message(p, waves::hull_box{}, c.waves);
+            c.seed = p.seed;
+        });
     }
 
-    template <class P> bool pump_until(P pred, std::chrono::milliseconds timeout)
-    {
-        const auto deadline = steady::now() + timeout;
-        for (;;) {
-            r_event_.take(events_);
-            r_state_.take(states_);
-            r_wave_.take(forces_);
-            if (pred()) {
-                return true;
-            }
-            const auto now = steady::now();
-            if (now >= deadline) {
-                return false;
-            }
-            ws_.wait(deadline - now);
-        }
-    }
-
-    std::optional<harbour_msg_RunEvent> terminal(std::uint32_t run) const
-    {
-        for (const auto& e : events_) {
-            if (e.run_id == run && e.kind != harbour_msg_EVENT_STARTED) {
-                return e;
-            }
-        }
-        return std::nullopt;
-    }
-
-    std::optional<harbour_msg_RunEvent> wait_terminal(
-        std::uint32_t run, std::chrono::milliseconds t)
-    {
-        pump_until([&] { return terminal(run).has_value(); }, t);
-        return terminal(run);
-    }
-
-    template <class T> static std::vector<T> of_run(const std::vector<T>& all, std::uint32_t run)
-    {
-        std::vector<T> out;
-        for (const auto& s : all) {
-            if (s.run_id == run) {
-                out.push_back(s);
-            }
-        }
-        return out;
-    }
     std::vector<harbour_msg_ShipState> states(std::uint32_t run) const
     {
-        return of_run(states_, run);
+        return of_run(all_states(), run);
     }
     std::vector<harbour_msg_WaveForce> forces(std::uint32_t run) const
     {
@@ -153,31 +68,25 @@ public:
     }
 
 private:
-    dds::participant pp_;
-    dds::topic<harbour_msg_DockingGoal> t_goal_;
-    dds::topic<harbour_msg_RunControl> t_control_;
-    dds::topic<harbour_msg_RunEvent> t_event_;
-    dds::topic<harbour_msg_ShipState> t_state_;
+    void drain() override
+    {
+        cli_harness::drain();
+        r_wave_.take(forces_);
+    }
+
     dds::topic<harbour_msg_WaveForce> t_wave_;
-    dds::writer<harbour_msg_DockingGoal> w_goal_;
-    dds::writer<harbour_msg_RunControl> w_control_;
-    dds::reader<harbour_msg_RunEvent> r_event_;
-    dds::reader<harbour_msg_ShipState> r_state_;
     dds::reader<harbour_msg_WaveForce> r_wave_;
-    dds::read_condition c_event_, c_state_, c_wave_;
-    dds::waitset ws_;
-    std::vector<harbour_msg_RunEvent> events_;
-    std::vector<harbour_msg_ShipState> states_;
+    dds::read_condition c_wave_;
     std::vector<harbour_msg_WaveForce> forces_;
 };
 
 struct trio {
-    std::unique_ptr<process> plant, pilot, wave;
+    std::unique_ptr<child_process> plant, pilot, wave;
     explicit trio(int domain)
         // The plant starts a run once the pilot, the wave provider and this test hear step 0.
-        : plant(start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "3"}))
-        , pilot(start(HARBOUR_PILOT_EXE, "pilot", domain))
-        , wave(start(HARBOUR_WAVE_EXE, "wave", domain))
+        : plant(suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "3"}))
+        , pilot(suite.start(HARBOUR_PILOT_EXE, "pilot", domain))
+        , wave(suite.start(HARBOUR_WAVE_EXE, "wave", domain))
     {
     }
 };
@@ -331,28 +240,29 @@ TEST(wave_provider, calm_runs_get_no_wave_forces)
 TEST(wave_provider, flags_help_and_signals)
 {
     {
-        process bad({HARBOUR_WAVE_EXE, "--bogus"}, log_path("bad"));
+        child_process bad({HARBOUR_WAVE_EXE, "--bogus"}, suite.path("bad.log"));
         EXPECT_EQ(bad.wait_exit(5s), 2);
         const auto out = bad.output();
         EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
         EXPECT_NE(out.find("harbour-wave: "), std::string::npos) << out;
     }
     {
-        process bad({HARBOUR_WAVE_EXE, "--domain", "999"}, log_path("domain"));
+        child_process bad({HARBOUR_WAVE_EXE, "--domain", "999"}, suite.path("domain.log"));
         EXPECT_EQ(bad.wait_exit(5s), 2);
         EXPECT_NE(bad.output().find("--domain"), std::string::npos) << bad.output();
     }
     {
-        process bad({HARBOUR_WAVE_EXE, "--config", "/nonexistent/ship.toml"}, log_path("config"));
+        child_process bad(
+            {HARBOUR_WAVE_EXE, "--config", "/nonexistent/ship.toml"}, suite.path("config.log"));
         EXPECT_EQ(bad.wait_exit(5s), 2);
     }
     {
-        process help({HARBOUR_WAVE_EXE, "--help"}, log_path("help"));
+        child_process help({HARBOUR_WAVE_EXE, "--help"}, suite.path("help.log"));
         EXPECT_EQ(help.wait_exit(5s), 0);
         EXPECT_NE(help.output().find("--vessel"), std::string::npos);
     }
     for (int sig : {SIGTERM, SIGINT}) {
-        process wave({HARBOUR_WAVE_EXE, "--domain", "55"}, log_path("signal"));
+        child_process wave({HARBOUR_WAVE_EXE, "--domain", "55"}, suite.path("signal.log"));
         ASSERT_TRUE(wave.wait_output("wave provider 'wave' on domain 55", 10s)) << wave.output();
         wave.signal(sig);
         EXPECT_EQ(wave.wait_exit(5s), 0) << wave.output();
