@@ -3,7 +3,7 @@
 set(campaign_bins harbour harbour-logger harbour-plant harbour-pilot)
 
 harbour_add_test(campaign_test SOURCES campaign_test.cpp
-  DEPS harbour::launch harbour::logstore
+  DEPS harbour::launch harbour::logstore harbour::test_common
   LABELS integration TIMEOUT 180
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 target_compile_definitions(campaign_test PRIVATE HARBOUR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -3,6 +3,7 @@
 // CSV; a pilot killed mid-run is reported ABORTED and the campaign exits non-zero, no hang.
 // Every child is started through libs/launch, so it is reaped even when an assertion fails.
 
+#include "cli_run.hpp"
 #include "complete_runs.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
@@ -16,7 +17,6 @@
 #include <mutex>
 #include <numbers>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -30,6 +30,7 @@ using namespace std::chrono_literals;
 namespace {
 
 const std::string bin_dir = HARBOUR_BIN_DIR;
+using harbour::test::slurp;
 
 // A child whose output lines are kept for the assertions.
 class recorded {
@@ -99,14 +100,6 @@ protected:
 
     fs::path dir_;
 };
-
-std::string slurp(const std::string& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
 
 TEST_F(campaign_test, a_small_calm_campaign_docks_every_heading_with_complete_logs)
 {

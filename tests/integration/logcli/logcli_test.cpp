@@ -1,20 +1,18 @@
 // `harbour runs` and `harbour export` as a user runs them: the real binary on a log written by
 // logstore. Checks the JSON fields, the CSV header and rows, determinism, and bad inputs.
 
+#include "cli_run.hpp"
 #include "harbour/logstore/writer.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -23,37 +21,14 @@ namespace ls = harbour::logstore;
 
 namespace {
 
-struct result {
-    int status = -1;
-    std::string out;
-};
+using harbour::test::cli_result;
+using harbour::test::slurp;
 
 // Runs `harbour ARGS` (stderr folded into stdout when `merge`) and returns exit status and text.
-result harbour(const std::string& args, bool merge = false)
+cli_result harbour(const std::string& args, bool merge = false)
 {
-    const std::string cmd
-        = std::string(HARBOUR_BIN_DIR) + "/harbour " + args + (merge ? " 2>&1" : " 2>/dev/null");
-    result r;
-    std::FILE* p = ::popen(cmd.c_str(), "r");
-    if (!p) {
-        return r;
-    }
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) {
-        r.out.append(buf.data(), n);
-    }
-    const int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-std::string slurp(const fs::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
+    return harbour::test::run_shell(
+        std::string(HARBOUR_BIN_DIR) + "/harbour " + args + (merge ? " 2>&1" : " 2>/dev/null"));
 }
 
 class logcli_test : public ::testing::Test {

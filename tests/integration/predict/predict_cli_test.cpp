@@ -5,6 +5,8 @@
 // dock); --db keeps the run. The CLI starts and reaps its own children; each command here runs
 // under `timeout` so a hang fails the test instead of stalling it.
 
+#include "cli_run.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,11 +16,9 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <sys/file.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -29,64 +29,21 @@ using ::testing::HasSubstr;
 
 const fs::path out_dir = HARBOUR_TEST_OUT_DIR;
 
-struct result {
-    int status = -1; // exit status; 124 when `timeout` had to stop it
-    std::string out, err;
-};
+using harbour::test::cli_result;
+using harbour::test::lines;
+using harbour::test::slurp;
 
-std::string slurp(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::vector<std::string> lines(const std::string& text)
-{
-    std::vector<std::string> v;
-    std::istringstream in(text);
-    for (std::string l; std::getline(in, l);) {
-        v.push_back(l);
-    }
-    return v;
-}
-
-std::string quote(const std::string& s)
-{
-    std::string q = "'";
-    for (const char c : s) {
-        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    }
-    return q + "'";
-}
-
-// Runs `harbour ARGS` with a wall-time limit (s), stdout and stderr captured separately.
-result harbour(const std::vector<std::string>& args, int wall_s = 120)
+// Runs `harbour ARGS` with a wall-time limit (s), stdout and stderr captured separately; exit
+// status 124 when `timeout` had to stop it.
+cli_result harbour(const std::vector<std::string>& args, int wall_s = 120)
 {
     static int serial = 0;
     const fs::path base
         = out_dir / ("cmd-" + std::to_string(::getpid()) + "-" + std::to_string(++serial));
-    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on literal + string.
-    std::string cmd = "timeout -k 5 ";
-    cmd.append(std::to_string(wall_s)).append(" ").append(quote(HARBOUR_BIN));
-    for (const auto& a : args) {
-        cmd.append(" ").append(quote(a));
-    }
-    cmd.append(" >").append(quote(base.string() + ".out"));
-    cmd.append(" 2>").append(quote(base.string() + ".err")).append(" </dev/null");
-    const int raw = std::system(cmd.c_str());
-    result r;
-    r.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(base.string() + ".out");
-    r.err = slurp(base.string() + ".err");
-    std::error_code ec;
-    fs::remove(base.string() + ".out", ec);
-    fs::remove(base.string() + ".err", ec);
-    return r;
+    return harbour::test::run_with_timeout(HARBOUR_BIN, args, wall_s, base);
 }
 
-std::string describe(const result& r)
+std::string describe(const cli_result& r)
 {
     return "exit " + std::to_string(r.status) + "\nstdout:\n" + r.out + "\nstderr:\n" + r.err;
 }

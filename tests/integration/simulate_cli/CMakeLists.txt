@@ -1,6 +1,6 @@
 # `harbour simulate` end to end: the real binary, its CSV and its bad-input exit codes.
 harbour_add_test(simulate_cli_test SOURCES simulate_cli_test.cpp
-                 DEPS harbour::dynamics harbour::config harbour::common
+                 DEPS harbour::dynamics harbour::config harbour::common harbour::test_common
                  LABELS integration TIMEOUT 120)
 target_compile_definitions(simulate_cli_test PRIVATE
                            HARBOUR_BIN="$<TARGET_FILE:harbour>"

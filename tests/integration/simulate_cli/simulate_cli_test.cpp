@@ -2,6 +2,7 @@
 // zero-order hold of a command schedule, the default and environment-chosen ship files, clamps
 // reported, --help, and every bad input refused with one line on stderr and exit status 2.
 
+#include "cli_run.hpp"
 #include "harbour/config/ship_file.hpp"
 #include "harbour/dynamics/model.hpp"
 
@@ -14,7 +15,6 @@
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -23,19 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double deg = std::numbers::pi / 180.0;
 
-struct result {
-    int status = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string slurp(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using harbour::test::cli_result;
+using harbour::test::slurp;
 
 // A scratch directory per test, removed at the end even when the test fails.
 class SimulateCli : public ::testing::Test {
@@ -53,38 +42,13 @@ protected:
 
     fs::path path(const std::string& name) const { return dir_ / name; }
 
-    // Runs harbour with `args` (no shell: argv as given), capturing stdout/stderr into files.
-    // The child is always waited for, so no process outlives the test.
-    result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {})
+    // Runs harbour with `args` (no shell: argv as given), capturing stdout/stderr into files;
+    // `env` entries ("NAME=value") are added to the child's environment. The child is always
+    // waited for, so no process outlives the test.
+    cli_result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {})
     {
-        const fs::path out = path("stdout.txt");
-        const fs::path err = path("stderr.txt");
-        const pid_t pid = ::fork();
-        if (pid == 0) {
-            std::FILE* o = std::freopen(out.c_str(), "w", stdout);
-            std::FILE* e = std::freopen(err.c_str(), "w", stderr);
-            if (o == nullptr || e == nullptr) {
-                ::_exit(127);
-            }
-            for (const auto& kv : env) {
-                ::putenv(const_cast<char*>(kv.c_str()));
-            }
-            std::vector<char*> argv;
-            argv.push_back(const_cast<char*>(HARBOUR_BIN));
-            for (const auto& a : args) {
-                argv.push_back(const_cast<char*>(a.c_str()));
-            }
-            argv.push_back(nullptr);
-            ::execv(HARBOUR_BIN, argv.data());
-            ::_exit(127);
-        }
-        result r;
-        int wstatus = 0;
-        EXPECT_EQ(::waitpid(pid, &wstatus, 0), pid);
-        r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
-        return r;
+        return harbour::test::run_argv(
+            HARBOUR_BIN, args, path("stdout.txt"), path("stderr.txt"), env);
     }
 
     fs::path dir_;

@@ -3,6 +3,7 @@
 // every bad input is one line on stderr with exit status 2, and --publish (a test-side reader on
 // loopback, domains 61–62).
 
+#include "cli_run.hpp"
 #include "harbour/ann/model.hpp"
 #include "harbour/dds/dds.hpp"
 #include "harbour/logstore/writer.hpp"
@@ -12,12 +13,10 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -27,28 +26,9 @@ namespace fs = std::filesystem;
 namespace ls = harbour::logstore;
 using ::testing::HasSubstr;
 
-struct result {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::vector<std::string> lines(const std::string& text)
-{
-    std::vector<std::string> out;
-    std::istringstream in(text);
-    for (std::string l; std::getline(in, l);) {
-        out.push_back(l);
-    }
-    return out;
-}
+using harbour::test::cli_result;
+using harbour::test::lines;
+using harbour::test::slurp;
 
 // `runs` calm runs from the origin at different headings; the "pilot" steers with a smooth law
 // of the pose so that there is something to learn.
@@ -103,29 +83,9 @@ protected:
     fs::path path(const std::string& name) const { return dir_ / name; }
 
     // Runs harbour with argv as given (no shell), stdout/stderr to files; always waited for.
-    // Everything the child needs is built before fork (only async-signal-safe calls after it).
-    result run(const std::vector<std::string>& args)
+    cli_result run(const std::vector<std::string>& args)
     {
-        const fs::path out = path("stdout.txt"), err = path("stderr.txt");
-        std::vector<std::string> all{HARBOUR_BIN};
-        all.insert(all.end(), args.begin(), args.end());
-        std::vector<char*> argv;
-        for (auto& a : all) {
-            argv.push_back(a.data());
-        }
-        argv.push_back(nullptr);
-        const pid_t pid = ::fork();
-        if (pid == 0) {
-            const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            ::dup2(o, 1);
-            ::dup2(e, 2);
-            ::execv(argv[0], argv.data());
-            ::_exit(127);
-        }
-        int status = 0;
-        ::waitpid(pid, &status, 0);
-        return result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+        return harbour::test::run_argv(HARBOUR_BIN, args, path("stdout.txt"), path("stderr.txt"));
     }
 
     fs::path dir_;

@@ -3,6 +3,7 @@
 // loss in waves, and `harbour campaign --conditions waves` (domain 56) docks with the provider as
 // its own process, logs wave forces that `harbour export` writes as columns; bad input exits 2.
 
+#include "cli_run.hpp"
 #include "harbour/waves/models.hpp"
 #include "test_process.hpp"
 
@@ -28,10 +29,7 @@ namespace {
 
 constexpr double deg = std::numbers::pi / 180.0;
 
-struct result {
-    int status;
-    std::string output;
-};
+using harbour::test::cli_result;
 
 std::string out_dir()
 {
@@ -42,14 +40,17 @@ std::string out_dir()
     return d.string();
 }
 
-result harbour_cli(const std::vector<std::string>& args, const std::string& dir,
+cli_result harbour_cli(const std::vector<std::string>& args, const std::string& dir,
     std::chrono::milliseconds timeout = 120s)
 {
     std::vector<std::string> argv{HARBOUR_CLI_EXE};
     argv.insert(argv.end(), args.begin(), args.end());
     child_process p(argv, dir + "/" + args.front() + ".log");
     const auto status = p.wait_exit(timeout);
-    return {status.value_or(-1), p.output()};
+    cli_result r;
+    r.status = status.value_or(-1);
+    r.out = p.output(); // stdout and stderr, merged
+    return r;
 }
 
 TEST(wave_cli, wave_table_writes_what_the_table_model_reads_back_as_the_regular_model)
@@ -59,9 +60,8 @@ TEST(wave_cli, wave_table_writes_what_the_table_model_reads_back_as_the_regular_
     const auto r = harbour_cli({"wave-table", "--out", csv, "--beta-step-deg", "10", "--lambda-min",
                                    "0.4", "--lambda-max", "0.6", "--lambda-step", "0.1"},
         dir);
-    ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("wrote 108 rows (36 angles x 3 wavelengths)"), std::string::npos)
-        << r.output;
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("wrote 108 rows (36 angles x 3 wavelengths)"), std::string::npos) << r.out;
     waves::wave_params p;
     p.model = "table";
     p.table_path = csv;
@@ -94,9 +94,9 @@ TEST(wave_cli, bad_flags_exit_2_with_one_line)
              {"campaign", "--db", dir + "/c.db", "--scenario", dir + "/missing.toml"},
          }) {
         const auto r = harbour_cli(args, dir, 20s);
-        EXPECT_EQ(r.status, 2) << args[0] << " " << args.back() << ": " << r.output;
-        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-        EXPECT_EQ(r.output.rfind("harbour " + args[0] + ": ", 0), 0u) << r.output;
+        EXPECT_EQ(r.status, 2) << args[0] << " " << args.back() << ": " << r.out;
+        EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+        EXPECT_EQ(r.out.rfind("harbour " + args[0] + ": ", 0), 0u) << r.out;
     }
     // A scenario whose waves are broken is refused before anything starts, naming file and key.
     const auto bad = dir + "/bad.toml";
@@ -104,9 +104,8 @@ TEST(wave_cli, bad_flags_exit_2_with_one_line)
                           "15.0\n[start]\nx_m = 0.0\ny_m = 0.0\nheadings_deg = [0]\n[waves]\n"
                           "amplitude_m = -1.0\n";
     const auto r = harbour_cli({"campaign", "--db", dir + "/c.db", "--scenario", bad}, dir, 20s);
-    EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_NE(r.output.find(bad + ":12: waves.amplitude_m: must be >= 0"), std::string::npos)
-        << r.output;
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(bad + ":12: waves.amplitude_m: must be >= 0"), std::string::npos) << r.out;
 }
 
 TEST(wave_cli, speed_cut_loses_speed_faster_in_waves)
@@ -114,7 +113,7 @@ TEST(wave_cli, speed_cut_loses_speed_faster_in_waves)
     const auto dir = out_dir();
     const auto csv = dir + "/speed.csv";
     const auto r = harbour_cli({"speed-cut", "--out", csv}, dir);
-    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(r.status, 0) << r.out;
     // u at the cut and 30 s later per experiment and condition, read from the CSV.
     std::map<std::string, std::pair<double, double>> u;
     std::ifstream in(csv);
@@ -153,14 +152,14 @@ TEST(wave_cli, waves_campaign_docks_logs_wave_forces_and_exports_them)
     const auto r = harbour_cli({"campaign", "--db", db, "--conditions", "waves", "--headings",
                                    "-45,30", "--domain", "56", "--quiet"},
         dir);
-    ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("wave pid"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("2 of 2 docked"), std::string::npos) << r.output;
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("wave pid"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("2 of 2 docked"), std::string::npos) << r.out;
     // The 10 % tolerance: the berth error is larger than the calm 5 % would allow on x.
-    EXPECT_NE(r.output.find("waves     -45.0  DOCKED"), std::string::npos) << r.output;
+    EXPECT_NE(r.out.find("waves     -45.0  DOCKED"), std::string::npos) << r.out;
     const auto e
         = harbour_cli({"export", "--db", db, "--run", "1", "--csv", dir + "/run1.csv"}, dir);
-    ASSERT_EQ(e.status, 0) << e.output;
+    ASSERT_EQ(e.status, 0) << e.out;
     std::ifstream in(dir + "/run1.csv");
     std::string header, row;
     std::getline(in, header);
