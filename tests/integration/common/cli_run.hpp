@@ -74,6 +74,10 @@ inline cli_result run_argv(const std::string& exe, const std::vector<std::string
     argv.push_back(nullptr);
     std::vector<std::string> vars(env);
     const pid_t pid = ::fork();
+    if (pid < 0) {
+        ADD_FAILURE() << "fork failed for " << exe;
+        return {};
+    }
     if (pid == 0) {
         const int o = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         const int e = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
