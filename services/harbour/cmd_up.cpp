@@ -56,6 +56,20 @@ std::string command_line(const harbour::launch::process_spec& p)
     for (const auto& [k, v] : p.env) {
         s += k + "=" + v + " ";
     }
+    // As a shell would run it: nice and taskset stand for the spec's priority and CPUs.
+    if (p.nice != 0) {
+        s += "nice -n " + std::to_string(p.nice) + " ";
+    }
+    if (!p.cpus.empty()) {
+        s += "taskset -c ";
+        for (std::size_t i = 0; i < p.cpus.size(); ++i) {
+            if (i != 0) {
+                s += ',';
+            }
+            s += std::to_string(p.cpus[i]);
+        }
+        s += ' ';
+    }
     s += p.executable;
     for (const auto& a : p.args) {
         s += " " + a;

@@ -178,4 +178,27 @@ TEST_F(up_test, the_shipped_calm_launch_file_loads)
     EXPECT_NE(out.find("cyclonedds-loopback.xml"), std::string::npos) << out;
 }
 
+TEST_F(up_test, the_shipped_waves_launch_file_loads_with_a_niced_logger)
+{
+    auto p = std::make_unique<hl::process>(
+        hl::process_spec{"up", std::string(HARBOUR_BIN_DIR) + "/harbour",
+            {"up", std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/waves.toml", "--print"}, {}},
+        [this](const std::string&, bool, const std::string& line) {
+            std::lock_guard lock(m_);
+            out_ += line + "\n";
+        });
+    ASSERT_TRUE(p->wait().success()) << output();
+    const auto out = output();
+    for (const char* name : {"[plant]", "[pilot]", "[wave]", "[logger]"}) {
+        EXPECT_NE(out.find(name), std::string::npos) << out;
+    }
+    EXPECT_NE(out.find("--min-state-readers 3"), std::string::npos) << out;
+    // The logger line carries its priority; the others run at ours.
+    const auto logger = out.find("[logger]");
+    ASSERT_NE(logger, std::string::npos);
+    const auto line = out.substr(logger, out.find('\n', logger) - logger);
+    EXPECT_NE(line.find("nice -n 10 "), std::string::npos) << line;
+    EXPECT_EQ(out.find("nice -n"), logger + line.find("nice -n")) << out;
+}
+
 } // namespace
