@@ -345,7 +345,7 @@ cosim_session::cosim_session(session_options options)
     //
     // It also runs at nice 10 and takes from its readers every 5 ms rather than at every sample:
     // on two cores its wake-ups otherwise take turns from the plant, commander and wave provider
-    // while the step waits on them (bench/waves/campaign_ratio.sh: waves 104 -> 88 us per step).
+    // while the step waits on them (docs/benchmarks.md, "Waves campaign against calm campaign").
     // Its readers keep every sample (reliable, KEEP_ALL); a logger that falls behind makes the
     // writers wait (Cyclone's writer history watermarks), it never drops a sample.
     auto logger_spec = spec(

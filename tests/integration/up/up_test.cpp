@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 namespace hl = harbour::launch;
@@ -41,11 +42,13 @@ protected:
         std::ofstream(p) << text;
         return p;
     }
-    // Starts `harbour up FILE`, collecting its (already prefixed) output.
-    std::unique_ptr<hl::process> up(const std::string& file)
+    // Starts `harbour up FILE [EXTRA...]`, collecting its (already prefixed) output.
+    std::unique_ptr<hl::process> up(const std::string& file, std::vector<std::string> extra = {})
     {
+        std::vector<std::string> args{"up", file};
+        args.insert(args.end(), extra.begin(), extra.end());
         return std::make_unique<hl::process>(
-            hl::process_spec{"up", std::string(HARBOUR_BIN_DIR) + "/harbour", {"up", file}, {}},
+            hl::process_spec{"up", std::string(HARBOUR_BIN_DIR) + "/harbour", args, {}},
             [this](const std::string&, bool, const std::string& line) {
                 std::lock_guard lock(m_);
                 out_ += line + "\n";
@@ -162,13 +165,7 @@ TEST_F(up_test, a_broken_launch_file_is_one_line_and_exit_2)
 
 TEST_F(up_test, the_shipped_calm_launch_file_loads)
 {
-    auto p = std::make_unique<hl::process>(
-        hl::process_spec{"up", std::string(HARBOUR_BIN_DIR) + "/harbour",
-            {"up", std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/calm.toml", "--print"}, {}},
-        [this](const std::string&, bool, const std::string& line) {
-            std::lock_guard lock(m_);
-            out_ += line + "\n";
-        });
+    auto p = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/calm.toml", {"--print"});
     ASSERT_TRUE(p->wait().success()) << output();
     const auto out = output();
     for (const char* name : {"[logger]", "[plant]", "[pilot]"}) {
@@ -180,13 +177,7 @@ TEST_F(up_test, the_shipped_calm_launch_file_loads)
 
 TEST_F(up_test, the_shipped_waves_launch_file_loads_with_a_niced_logger)
 {
-    auto p = std::make_unique<hl::process>(
-        hl::process_spec{"up", std::string(HARBOUR_BIN_DIR) + "/harbour",
-            {"up", std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/waves.toml", "--print"}, {}},
-        [this](const std::string&, bool, const std::string& line) {
-            std::lock_guard lock(m_);
-            out_ += line + "\n";
-        });
+    auto p = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/waves.toml", {"--print"});
     ASSERT_TRUE(p->wait().success()) << output();
     const auto out = output();
     for (const char* name : {"[plant]", "[pilot]", "[wave]", "[logger]"}) {

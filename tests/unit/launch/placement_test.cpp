@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace {
@@ -53,13 +56,34 @@ TEST(placement, a_bad_policy_names_the_flag)
     }
 }
 
-TEST(placement, allowed_cpus_are_ours)
+// The kernel's own account of our affinity, "0-1" or "0,2-3", from /proc/self/status.
+std::vector<int> cpus_allowed_list()
+{
+    std::ifstream in("/proc/self/status");
+    std::vector<int> out;
+    for (std::string line; std::getline(in, line);) {
+        const std::string key = "Cpus_allowed_list:";
+        if (line.rfind(key, 0) != 0) {
+            continue;
+        }
+        std::istringstream list(line.substr(key.size()));
+        for (std::string range; std::getline(list, range, ',');) {
+            const auto dash = range.find('-');
+            const int first = std::stoi(range.substr(0, dash));
+            const int last = dash == std::string::npos ? first : std::stoi(range.substr(dash + 1));
+            for (int c = first; c <= last; ++c) {
+                out.push_back(c);
+            }
+        }
+    }
+    return out;
+}
+
+TEST(placement, allowed_cpus_are_what_the_kernel_lists)
 {
     const auto ours = hl::allowed_cpus();
     ASSERT_FALSE(ours.empty());
-    for (const int c : ours) {
-        EXPECT_GE(c, 0);
-    }
+    EXPECT_EQ(ours, cpus_allowed_list());
 }
 
 } // namespace

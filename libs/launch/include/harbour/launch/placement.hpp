@@ -8,7 +8,8 @@
 // and the wave provider often lands on the commander's core while the plant's sits idle. The
 // plant and the process it waits on never run at the same time, so pinning that pair to one core
 // loses no parallelism and makes their hand-over a local wake-up (docs/benchmarks.md, "Waves
-// campaign against calm campaign": waves 89 -> 68 us per step, calm 54 -> 50 us).
+// campaign against calm campaign", `--pin off` against the default: waves 73.8 -> 62.6 us per
+// step, calm 55.0 -> 50.1 us).
 
 #include <string>
 #include <vector>
