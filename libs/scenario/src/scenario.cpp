@@ -39,6 +39,44 @@ std::vector<double> headings(const config::table_view& t, std::string_view key)
     return deg;
 }
 
+// One [min, max] key of [starts]: two finite numbers, min <= max, both within ±limit (`unit`,
+// the file's, for the message). `fallback` when the key is absent.
+range read_range(const config::table_view& t, std::string_view key, range fallback, double limit,
+    std::string_view unit)
+{
+    if (!t.has(key)) {
+        return fallback;
+    }
+    const auto v = t.number_array(key, 2, 2);
+    std::ostringstream got;
+    got << "[" << v[0] << ", " << v[1] << "]";
+    if (v[0] > v[1]) {
+        t.fail(key, "expected [min, max] with min <= max, got " + got.str());
+    }
+    if (std::abs(v[0]) > limit || std::abs(v[1]) > limit) {
+        std::ostringstream m;
+        m << "must lie within [" << -limit << ", " << limit << "] " << unit << ", got "
+          << got.str();
+        t.fail(key, m.str());
+    }
+    return {v[0], v[1]};
+}
+
+start_box read_starts(const config::table_view& t)
+{
+    constexpr double inf = std::numeric_limits<double>::infinity(); // positions: any finite
+    start_box b; // a missing key keeps the default box's range
+    b.given = true;
+    b.x_m = read_range(t, "x", b.x_m, inf, "m");
+    b.y_m = read_range(t, "y", b.y_m, inf, "m");
+    if (t.has("psi_deg")) {
+        const range deg = read_range(t, "psi_deg", {}, 360.0, "deg");
+        b.psi_rad = {deg.min * rad_per_deg, deg.max * rad_per_deg};
+    }
+    b.u_mps = read_range(t, "u", b.u_mps, 10.0, "m/s");
+    return b;
+}
+
 double fraction(const config::table_view& t, std::string_view key, double fallback)
 {
     const auto v = t.optional_number(key, config::bound::positive);
@@ -153,21 +191,30 @@ scenario read(const config::toml_document& doc, const std::string& base_dir)
     s.goal.y_m = berth_t.number("y_m");
     s.goal.psi_rad = berth_t.number("psi_deg") * rad_per_deg;
 
-    const auto start = root.table("start");
-    s.x0_m = start.number("x_m");
-    s.y0_m = start.number("y_m");
-    s.u0_mps = start.optional_number("u_mps").value_or(0.0);
-    const bool common_list = start.has("headings_deg");
-    const auto all = common_list ? headings(start, "headings_deg") : std::vector<double>{};
-    s.headings_calm_rad
-        = start.has("headings_calm_deg") ? headings(start, "headings_calm_deg") : all;
-    s.headings_waves_rad
-        = start.has("headings_waves_deg") ? headings(start, "headings_waves_deg") : all;
-    for (const auto c : s.conditions) {
-        if (s.headings(c).empty()) {
-            start.fail("headings_deg",
-                std::string("missing: no start headings for ") + std::string(name_of(c))
-                    + " runs (give headings_deg or headings_" + std::string(name_of(c)) + "_deg)");
+    // [start] (one point, a list of headings) and [starts] (a box to draw from) may both be
+    // given; either one suffices. Without [start] the heading lists stay empty.
+    const auto box = root.optional_table("starts");
+    if (box) {
+        s.starts = read_starts(*box);
+    }
+    const auto start = box ? root.optional_table("start") : root.table("start");
+    if (start) {
+        s.x0_m = start->number("x_m");
+        s.y0_m = start->number("y_m");
+        s.u0_mps = start->optional_number("u_mps").value_or(0.0);
+        const bool common_list = start->has("headings_deg");
+        const auto all = common_list ? headings(*start, "headings_deg") : std::vector<double>{};
+        s.headings_calm_rad
+            = start->has("headings_calm_deg") ? headings(*start, "headings_calm_deg") : all;
+        s.headings_waves_rad
+            = start->has("headings_waves_deg") ? headings(*start, "headings_waves_deg") : all;
+        for (const auto c : s.conditions) {
+            if (!box && s.headings(c).empty()) {
+                start->fail("headings_deg",
+                    std::string("missing: no start headings for ") + std::string(name_of(c))
+                        + " runs (give headings_deg or headings_" + std::string(name_of(c))
+                        + "_deg, or a [starts] box)");
+            }
         }
     }
 

@@ -1,14 +1,20 @@
 // Scenario files: the shipped ones load to the paper's settings; bad ones name file, line, key.
+// Random starts: the [starts] box, the --starts spec, and a draw that is reproducible, extends
+// by prefix and stays inside its box.
 
 #include "harbour/common/error.hpp"
 #include "harbour/scenario/scenario.hpp"
+#include "harbour/scenario/starts.hpp"
 #include "harbour/waves/models.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <random>
 #include <string>
+#include <vector>
 
 namespace harbour::scenario {
 namespace {
@@ -45,7 +51,8 @@ TEST(scenario, paper_table3_is_thirteen_headings_in_calm_and_head_seas)
 
 TEST(scenario, every_shipped_scenario_loads_and_builds_its_wave_model)
 {
-    for (const char* name : {"paper-table3", "paper-table4", "waves-irregular", "waves-table"}) {
+    for (const char* name :
+        {"paper-table3", "paper-table4", "random-starts", "waves-irregular", "waves-table"}) {
         const auto s = load_scenario(deploy + "/scenarios/" + name + ".toml");
         EXPECT_EQ(s.name, name);
         EXPECT_NO_THROW((void)waves::make_wave_model(s.waves)) << name;
@@ -137,7 +144,7 @@ TEST(scenario, bad_files_name_file_line_and_key)
     no_headings.replace(no_headings.find("headings_deg = [0, 30]\n"), 23, "");
     EXPECT_EQ(error_of(no_headings),
         "s.toml:7: start.headings_deg: missing: no start headings for calm runs (give "
-        "headings_deg or headings_calm_deg)");
+        "headings_deg or headings_calm_deg, or a [starts] box)");
     std::string bad_conditions = minimal;
     bad_conditions.insert(bad_conditions.find("[berth]"), "conditions = \"calm,storm\"\n");
     EXPECT_EQ(error_of(bad_conditions),
@@ -165,6 +172,289 @@ TEST(scenario, hull_from_ship_uses_the_ship_dimensions)
     EXPECT_DOUBLE_EQ(h.mass_kg, s.mass_kg());
     EXPECT_DOUBLE_EQ(waves::inertia_of(h).sway_kg, s.mass_kg() + 1234.0);
     EXPECT_DOUBLE_EQ(h.added_surge_kg, -1.0); // none given: the wave library's estimate
+}
+
+// ---- [starts]: the box of random start states ----
+
+void expect_range(const range& r, double min, double max, const char* what)
+{
+    EXPECT_DOUBLE_EQ(r.min, min) << what;
+    EXPECT_DOUBLE_EQ(r.max, max) << what;
+}
+
+void expect_default_box(const start_box& b)
+{
+    expect_range(b.x_m, -10.0, 10.0, "x");
+    expect_range(b.y_m, -10.0, 10.0, "y");
+    expect_range(b.psi_rad, -90.0 * deg, 90.0 * deg, "psi");
+    expect_range(b.u_mps, 0.0, 0.0, "u");
+}
+
+TEST(scenario_starts, absent_table_gives_the_default_box_not_marked_given)
+{
+    const auto s = parse_scenario(minimal, "s.toml");
+    EXPECT_FALSE(s.starts.given);
+    expect_default_box(s.starts);
+    EXPECT_FALSE(load_scenario(deploy + "/scenarios/paper-table3.toml").starts.given);
+}
+
+TEST(scenario_starts, full_table_is_read_in_the_files_units)
+{
+    const auto s = parse_scenario(
+        minimal + "[starts]\nx = [-20, 5.5]\ny = [3, 3]\npsi_deg = [-180, 45]\nu = [-1, 2.5]\n",
+        "s.toml");
+    EXPECT_TRUE(s.starts.given);
+    expect_range(s.starts.x_m, -20.0, 5.5, "x");
+    expect_range(s.starts.y_m, 3.0, 3.0, "y");
+    expect_range(s.starts.psi_rad, -180.0 * deg, 45.0 * deg, "psi");
+    expect_range(s.starts.u_mps, -1.0, 2.5, "u");
+    ASSERT_EQ(s.headings(condition::calm).size(), 2u); // besides the heading list
+}
+
+TEST(scenario_starts, partial_table_keeps_the_default_for_missing_keys)
+{
+    const auto s = parse_scenario(minimal + "[starts]\npsi_deg = [0, 30]\n", "s.toml");
+    EXPECT_TRUE(s.starts.given);
+    expect_range(s.starts.x_m, -10.0, 10.0, "x");
+    expect_range(s.starts.y_m, -10.0, 10.0, "y");
+    expect_range(s.starts.psi_rad, 0.0, 30.0 * deg, "psi");
+    expect_range(s.starts.u_mps, 0.0, 0.0, "u");
+
+    const auto empty = parse_scenario(minimal + "[starts]\n", "s.toml");
+    EXPECT_TRUE(empty.starts.given);
+    expect_default_box(empty.starts);
+}
+
+TEST(scenario_starts, a_box_replaces_start_and_headings)
+{
+    const std::string box_only = R"([scenario]
+name = "t"
+[berth]
+x_m = 75.0
+y_m = 35.0
+psi_deg = 15.0
+[starts]
+x = [0, 1]
+)";
+    const auto s = parse_scenario(box_only, "s.toml");
+    EXPECT_TRUE(s.starts.given);
+    EXPECT_TRUE(s.headings(condition::calm).empty());
+    EXPECT_TRUE(s.headings(condition::waves).empty());
+    // A [start] beside the box may leave out its headings.
+    std::string no_headings = minimal;
+    no_headings.replace(no_headings.find("headings_deg = [0, 30]\n"), 23, "");
+    EXPECT_EQ(error_of(no_headings + "[starts]\n"), "");
+    // Neither table: the [start] table is what is missing.
+    std::string neither = box_only;
+    neither.erase(neither.find("[starts]"));
+    EXPECT_EQ(error_of(neither), "s.toml:1: start: missing table [start]");
+}
+
+TEST(scenario_starts, shipped_random_starts_scenario_writes_out_the_default_box)
+{
+    const auto s = load_scenario(deploy + "/scenarios/random-starts.toml");
+    EXPECT_TRUE(s.starts.given);
+    expect_default_box(s.starts);
+    const auto paper = load_scenario(deploy + "/scenarios/paper-table3.toml");
+    EXPECT_EQ(s.headings(condition::calm), paper.headings(condition::calm));
+    EXPECT_DOUBLE_EQ(s.goal.x_m, paper.goal.x_m);
+    EXPECT_EQ(s.seed, paper.seed);
+}
+
+TEST(scenario_starts, bad_box_names_file_line_and_key)
+{
+    const auto bad
+        = [](const std::string& lines) { return error_of(minimal + "[starts]\n" + lines); };
+    // minimal has 10 lines, [starts] is line 11, its first key line 12.
+    EXPECT_EQ(bad("x = [1, 2, 3]\n"), "s.toml:12: starts.x: expected 2 numbers, got 3");
+    EXPECT_EQ(bad("x = [1]\n"), "s.toml:12: starts.x: expected 2 numbers, got 1");
+    EXPECT_EQ(bad("y = 4.0\n"),
+        "s.toml:12: starts.y: expected an array of numbers, got a floating-point number");
+    EXPECT_EQ(bad("x = [0, 1]\ny = [0, nan]\n"),
+        "s.toml:13: starts.y: element 2: must be a finite number");
+    EXPECT_EQ(bad("u = [0, inf]\n"), "s.toml:12: starts.u: element 2: must be a finite number");
+    EXPECT_EQ(
+        bad("x = [\"a\", 1]\n"), "s.toml:12: starts.x: element 1: expected a number, got a string");
+    EXPECT_EQ(bad("x = [5, -5]\n"),
+        "s.toml:12: starts.x: expected [min, max] with min <= max, got [5, -5]");
+    EXPECT_EQ(bad("psi_deg = [10, -10]\n"),
+        "s.toml:12: starts.psi_deg: expected [min, max] with min <= max, got [10, -10]");
+    EXPECT_EQ(bad("psi_deg = [-400, 0]\n"),
+        "s.toml:12: starts.psi_deg: must lie within [-360, 360] deg, got [-400, 0]");
+    EXPECT_EQ(bad("psi_deg = [-360, 360]\n"), ""); // the bounds themselves are allowed
+    EXPECT_EQ(
+        bad("u = [0, 12]\n"), "s.toml:12: starts.u: must lie within [-10, 10] m/s, got [0, 12]");
+    EXPECT_EQ(bad("u = [-10.5, 0]\n"),
+        "s.toml:12: starts.u: must lie within [-10, 10] m/s, got [-10.5, 0]");
+    EXPECT_EQ(bad("u = [-10, 10]\n"), "");
+    EXPECT_EQ(bad("psi = [0, 1]\n"),
+        "s.toml:12: starts.psi: unknown key (misspelt, or not part of this file's schema)");
+}
+
+// ---- --starts random:N[:SEED] ----
+
+TEST(scenario_start_spec, count_and_optional_seed)
+{
+    const auto a = parse_start_spec("random:10");
+    EXPECT_EQ(a.count, 10u);
+    EXPECT_FALSE(a.seed_given);
+    const auto b = parse_start_spec("random:250:42");
+    EXPECT_EQ(b.count, 250u);
+    EXPECT_TRUE(b.seed_given);
+    EXPECT_EQ(b.seed, 42u);
+    const auto c = parse_start_spec(" random:1000000:0 ");
+    EXPECT_EQ(c.count, 1'000'000u);
+    EXPECT_TRUE(c.seed_given);
+    EXPECT_EQ(c.seed, 0u);
+    EXPECT_EQ(parse_start_spec("random:1:18446744073709551615").seed, UINT64_MAX);
+}
+
+std::string spec_error(const std::string& text)
+{
+    try {
+        (void)parse_start_spec(text);
+    } catch (const common::input_error& e) {
+        return e.what();
+    }
+    return {};
+}
+
+TEST(scenario_start_spec, bad_specs_are_one_line_naming_the_flag)
+{
+    for (const char* text : {"", "random", "random:", "grid:10", "RANDOM:10", "random:1:2:3",
+             "random:0", "random:1000001", "random:-1", "random:+5", "random:1.5", "random: 5",
+             "random:10:", "random:10:-1", "random:10:x", "random:10:18446744073709551616"}) {
+        const auto e = spec_error(text);
+        EXPECT_EQ(e.rfind("--starts: ", 0), 0u) << text << " -> " << e;
+        EXPECT_EQ(e.find('\n'), std::string::npos) << text;
+    }
+    EXPECT_EQ(spec_error("grid:10"),
+        "--starts: expected random:N[:SEED] (N starts from the scenario's [starts] box, SEED "
+        "default the scenario's seed), got 'grid:10'");
+    EXPECT_EQ(spec_error("random:0"), "--starts: N must be an integer in [1, 1000000], got '0'");
+    EXPECT_EQ(spec_error("random:5:-1"),
+        "--starts: SEED must be an integer in [0, 18446744073709551615], got '-1'");
+}
+
+// ---- draw_starts ----
+
+bool same(const dynamics::state& a, const dynamics::state& b)
+{
+    return a.x == b.x && a.y == b.y && a.psi == b.psi && a.u == b.u && a.v == b.v && a.r == b.r;
+}
+
+TEST(scenario_draw_starts, same_seed_same_starts_and_a_longer_draw_extends_a_shorter_one)
+{
+    start_box box;
+    box.u_mps = {0.0, 2.0};
+    const auto a = draw_starts(box, 1000, 7);
+    const auto b = draw_starts(box, 1000, 7);
+    const auto first = draw_starts(box, 10, 7);
+    ASSERT_EQ(a.size(), 1000u);
+    ASSERT_EQ(first.size(), 10u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_TRUE(same(a[i], b[i])) << i;
+    }
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        EXPECT_TRUE(same(first[i], a[i])) << i;
+    }
+    const auto other = draw_starts(box, 10, 8);
+    EXPECT_FALSE(same(other[0], a[0]));
+    EXPECT_TRUE(draw_starts(box, 0, 7).empty());
+}
+
+TEST(scenario_draw_starts, a_changed_range_leaves_the_other_components_alone)
+{
+    start_box narrow;
+    start_box wide = narrow;
+    wide.u_mps = {-3.0, 3.0};
+    const auto a = draw_starts(narrow, 50, 3), b = draw_starts(wide, 50, 3);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].x, b[i].x);
+        EXPECT_EQ(a[i].y, b[i].y);
+        EXPECT_EQ(a[i].psi, b[i].psi);
+    }
+}
+
+TEST(scenario_draw_starts, the_same_bits_on_every_platform)
+{
+    // std::mt19937_64 is specified to the bit (its 10000th output from the default seed is
+    // fixed by the standard) and the mapping to the box uses only exact or single-rounding
+    // operations, so these values hold for every compiler and library.
+    std::mt19937_64 g;
+    g.discard(9999);
+    EXPECT_EQ(g(), 9981545732273789042ull);
+    const auto s = draw_starts(start_box{}, 2, 1);
+    const std::vector<double> got{s[0].x, s[0].y, s[0].psi, s[0].u, s[1].x, s[1].y, s[1].psi};
+    // Seed 1, default box: x, y, psi, u of start 0, then x, y, psi of start 1 (checked against
+    // an independent implementation of the generator and of the exact arithmetic).
+    const std::vector<double> want{-0x1.d4a34d2156f6p+2, -0x1.d166246f50832p+2,
+        -0x1.39e1e62ec14a1p-3, 0.0, -0x1.7db36982be244p+1, 0x1.0744e70ecff08p+3,
+        -0x1.785c493160e8p-4};
+    EXPECT_EQ(got, want);
+}
+
+TEST(scenario_draw_starts, every_draw_is_inside_its_box_with_no_sway_or_yaw_rate)
+{
+    start_box box;
+    box.x_m = {2.0, 3.0};
+    box.y_m = {-1.0, -1.0}; // a fixed component
+    box.psi_rad = {-2.0 * std::numbers::pi, 2.0 * std::numbers::pi};
+    box.u_mps = {-10.0, 10.0};
+    for (const auto& s : draw_starts(box, 10'000, 11)) {
+        EXPECT_GE(s.x, 2.0);
+        EXPECT_LE(s.x, 3.0);
+        EXPECT_EQ(s.y, -1.0);
+        EXPECT_GE(s.psi, box.psi_rad.min);
+        EXPECT_LE(s.psi, box.psi_rad.max);
+        EXPECT_GE(s.u, -10.0);
+        EXPECT_LE(s.u, 10.0);
+        EXPECT_EQ(s.v, 0.0);
+        EXPECT_EQ(s.r, 0.0);
+    }
+    // A range at the largest finite magnitudes does not overflow.
+    start_box huge;
+    huge.x_m = {-1.7e308, 1.7e308};
+    for (const auto& s : draw_starts(huge, 100, 1)) {
+        EXPECT_TRUE(std::isfinite(s.x));
+    }
+}
+
+TEST(scenario_draw_starts, ten_thousand_draws_are_centred_and_spread_like_a_uniform_box)
+{
+    start_box box;
+    box.x_m = {10.0, 30.0};
+    box.u_mps = {0.0, 4.0};
+    const auto starts = draw_starts(box, 10'000, 2024);
+    const auto check = [&](auto component, const range& r, const char* what) {
+        double sum = 0.0, sum_sq = 0.0;
+        for (const auto& s : starts) {
+            sum += component(s);
+            sum_sq += component(s) * component(s);
+        }
+        const double n = static_cast<double>(starts.size());
+        const double mean = sum / n;
+        const double var = sum_sq / n - mean * mean;
+        const double width = r.max - r.min;
+        // The mean of n uniform draws has a standard deviation width / sqrt(12 n): within 4 of
+        // them (0.0116 width for n = 10 000); the variance width² / 12 within 5 %.
+        EXPECT_NEAR(mean, 0.5 * (r.min + r.max), 4.0 * width / std::sqrt(12.0 * n)) << what;
+        EXPECT_NEAR(var, width * width / 12.0, 0.05 * width * width / 12.0) << what;
+    };
+    check([](const dynamics::state& s) { return s.x; }, box.x_m, "x");
+    check([](const dynamics::state& s) { return s.y; }, box.y_m, "y");
+    check([](const dynamics::state& s) { return s.psi; }, box.psi_rad, "psi");
+    check([](const dynamics::state& s) { return s.u; }, box.u_mps, "u");
+}
+
+TEST(scenario_draw_starts, an_inverted_or_non_finite_box_is_refused)
+{
+    start_box inverted;
+    inverted.x_m = {1.0, -1.0};
+    EXPECT_THROW((void)draw_starts(inverted, 1, 1), common::domain_error);
+    start_box nan_box;
+    nan_box.u_mps = {0.0, std::nan("")};
+    EXPECT_THROW((void)draw_starts(nan_box, 1, 1), common::domain_error);
 }
 
 } // namespace

@@ -1,9 +1,11 @@
 #pragma once
 // A campaign scenario (deploy/scenarios/*.toml, documented in deploy/scenarios/paper-table3.toml
-// and docs/waves.md): which conditions to run, from which start headings, to which berth with
-// which tolerance per condition, with which run settings and waves.
+// and docs/waves.md): which conditions to run, from which start headings (or from which box of
+// random start states, starts.hpp), to which berth with which tolerance per condition, with
+// which run settings and waves.
 
 #include "harbour/dynamics/ship.hpp"
+#include "harbour/scenario/starts.hpp"
 #include "harbour/waves/hull.hpp"
 #include "harbour/waves/wave_model.hpp"
 
@@ -33,8 +35,11 @@ struct scenario {
     // Start pose of every run; the headings differ per condition when the file says so.
     double x0_m = 0.0, y0_m = 0.0;
     double u0_mps = 0.0; // initial surge (m/s); the paper starts at rest
-    std::vector<double> headings_calm_rad;
+    std::vector<double> headings_calm_rad; // empty when a [starts] box replaces [start]
     std::vector<double> headings_waves_rad;
+    // [starts]: the box random starts are drawn from (draw_starts); the default box, with
+    // given = false, when the file has none.
+    start_box starts{};
     berth goal{};
     double tolerance_calm = 0.05; // fraction of each berth component (paper: 5 %)
     double tolerance_waves = 0.10; // (paper: 10 %)
