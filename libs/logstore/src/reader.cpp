@@ -3,15 +3,27 @@
 #include "harbour/logstore/schema.hpp"
 
 #include <array>
+#include <utility>
 
 namespace harbour::logstore {
 
 namespace {
 
-constexpr const char* run_columns
-    = "run_id, vessel_id, condition, x0, y0, psi0, u0, v0, r0, goal_x, goal_y, goal_psi, "
-      "tolerance, commander, mode, seed, dt, substeps, wave_json, warp, time_limit_s, outcome, "
-      "time_s, steps, reason, origin, gaps FROM runs";
+// The columns read_run() reads, in its order. Version 1 has no verdict columns.
+std::string run_columns(int version)
+{
+    return std::string("run_id, vessel_id, condition, x0, y0, psi0, u0, v0, r0, goal_x, goal_y, "
+                       "goal_psi, tolerance, commander, mode, seed, dt, substeps, wave_json, "
+                       "warp, time_limit_s, outcome, time_s, steps, reason, origin, gaps, ")
+        + (version >= 2 ? "complete, complete_detail" : "NULL, NULL") + " FROM runs";
+}
+
+// runs.vessel_id as a key: NOT NULL from version 2 on; a hand-made version-1 file may hold NULL,
+// which the reader shows as "".
+const char* runs_vessel(int version)
+{
+    return version >= 2 ? "vessel_id" : "COALESCE(vessel_id, '')";
+}
 
 run_info read_run(const statement& q)
 {
@@ -43,26 +55,56 @@ run_info read_run(const statement& q)
     r.reason = q.column_opt_text(24);
     r.origin = q.column_opt_text(25);
     r.gaps = q.column_int(26);
+    if (!q.is_null(27)) {
+        r.complete = q.column_int(27) != 0;
+    }
+    r.complete_detail = q.column_opt_text(28);
     return r;
 }
 
-database open_for_reading(const std::string& path)
+std::string list_vessels(const std::vector<std::string>& vessels)
 {
-    database db(path, open_mode::read_only);
-    check_schema(db);
-    return db;
+    std::string out;
+    for (const auto& v : vessels) {
+        if (!out.empty()) {
+            out += ", ";
+        }
+        out += v.empty() ? std::string("''") : v;
+    }
+    return out;
 }
 
 } // namespace
 
-reader::reader(const std::string& path)
-    : db_(open_for_reading(path))
+ambiguous_run::ambiguous_run(std::int64_t run_id, std::vector<std::string> vessels)
+    : common::input_error("run " + std::to_string(run_id) + " exists for vessels "
+        + list_vessels(vessels) + ": give --vessel")
+    , run_id_(run_id)
+    , vessels_(std::move(vessels))
 {
+}
+
+reader::reader(const std::string& path)
+    : db_(path, open_mode::read_only)
+    , version_(check_schema(db_))
+{
+}
+
+std::string reader::key_filter(const std::string& alias) const
+{
+    const std::string p = alias.empty() ? std::string() : alias + ".";
+    if (version_ >= 2) {
+        return p + "vessel_id = ?1 AND " + p + "run_id = ?2";
+    }
+    // Version 1: a sample's vessel is its run's (run ids are unique there).
+    return p + "run_id = ?2 AND EXISTS (SELECT 1 FROM runs WHERE run_id = ?2 AND "
+        + runs_vessel(version_) + " = ?1)";
 }
 
 std::vector<run_info> reader::runs() const
 {
-    statement q(db_, std::string("SELECT ") + run_columns + " ORDER BY run_id");
+    statement q(
+        db_, "SELECT " + run_columns(version_) + " ORDER BY run_id, " + runs_vessel(version_));
     std::vector<run_info> out;
     while (q.step()) {
         out.push_back(read_run(q));
@@ -70,14 +112,22 @@ std::vector<run_info> reader::runs() const
     return out;
 }
 
-std::optional<run_info> reader::run(std::int64_t run_id) const
+std::optional<run_info> reader::run(const std::string& vessel_id, std::int64_t run_id) const
 {
-    statement q(db_, std::string("SELECT ") + run_columns + " WHERE run_id = ?");
-    q.bind(1, run_id);
+    statement q(db_,
+        "SELECT " + run_columns(version_) + " WHERE " + runs_vessel(version_)
+            + " = ? AND run_id = ?");
+    q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
     if (!q.step()) {
         return std::nullopt;
     }
     return read_run(q);
+}
+
+std::optional<run_info> reader::run(std::int64_t run_id) const
+{
+    const auto vessel = vessel_of(run_id);
+    return vessel ? run(*vessel, run_id) : std::nullopt;
 }
 
 std::int64_t reader::max_run_id() const
@@ -86,18 +136,47 @@ std::int64_t reader::max_run_id() const
     return q.step() ? q.column_int(0) : 0;
 }
 
-std::vector<step_row> reader::steps(std::int64_t run_id) const
+std::vector<std::string> reader::vessels_of(std::int64_t run_id) const
 {
+    const std::string vessel = runs_vessel(version_);
+    statement q(db_, "SELECT " + vessel + " FROM runs WHERE run_id = ? ORDER BY " + vessel);
+    q.bind(1, run_id);
+    std::vector<std::string> out;
+    while (q.step()) {
+        out.push_back(q.column_text(0));
+    }
+    return out;
+}
+
+std::optional<std::string> reader::vessel_of(std::int64_t run_id) const
+{
+    auto vessels = vessels_of(run_id);
+    if (vessels.empty()) {
+        return std::nullopt;
+    }
+    if (vessels.size() > 1) {
+        throw ambiguous_run(run_id, std::move(vessels));
+    }
+    return std::move(vessels.front());
+}
+
+std::vector<step_row> reader::steps(const std::string& vessel_id, std::int64_t run_id) const
+{
+    const std::string same_vessel_c = version_ >= 2 ? "c.vessel_id = s.vessel_id AND " : "";
+    const std::string same_vessel_w = version_ >= 2 ? "w.vessel_id = s.vessel_id AND " : "";
     statement q(db_,
         "SELECT s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r, "
         "c.step, c.t, c.rudder, c.rpm, c.source, "
         "w.step, w.t, w.x_n, w.y_n, w.n_nm, w.eta_surge_m, w.eta_sway_m, "
         "w.eta_yaw_rad "
         "FROM states s "
-        "LEFT JOIN commands c ON c.run_id = s.run_id AND c.step = s.step "
-        "LEFT JOIN wave_forces w ON w.run_id = s.run_id AND w.step = s.step "
-        "WHERE s.run_id = ? ORDER BY s.step");
-    q.bind(1, run_id);
+        "LEFT JOIN commands c ON "
+            + same_vessel_c
+            + "c.run_id = s.run_id AND c.step = s.step "
+              "LEFT JOIN wave_forces w ON "
+            + same_vessel_w + "w.run_id = s.run_id AND w.step = s.step WHERE " + key_filter("s")
+            + " ORDER BY s.step");
+    q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
     std::vector<step_row> out;
     while (q.step()) {
         step_row row;
@@ -118,26 +197,45 @@ std::vector<step_row> reader::steps(std::int64_t run_id) const
     return out;
 }
 
+std::vector<step_row> reader::steps(std::int64_t run_id) const
+{
+    const auto vessel = vessel_of(run_id);
+    return vessel ? steps(*vessel, run_id) : std::vector<step_row>{};
+}
+
+std::optional<std::int64_t> reader::last_state_step(
+    const std::string& vessel_id, std::int64_t run_id) const
+{
+    statement q(db_, "SELECT MAX(step) FROM states WHERE " + key_filter(""));
+    q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
+    return q.step() ? q.column_opt_int(0) : std::nullopt;
+}
+
 std::optional<std::int64_t> reader::last_state_step(std::int64_t run_id) const
 {
-    statement q(db_, "SELECT MAX(step) FROM states WHERE run_id = ?");
-    q.bind(1, run_id);
-    return q.step() ? q.column_opt_int(0) : std::nullopt;
+    const auto vessel = vessel_of(run_id);
+    return vessel ? last_state_step(*vessel, run_id) : std::nullopt;
+}
+
+bool reader::has_waves(const std::string& vessel_id, std::int64_t run_id) const
+{
+    statement q(db_, "SELECT EXISTS (SELECT 1 FROM wave_forces WHERE " + key_filter("") + ")");
+    q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
+    return q.step() && q.column_int(0) != 0;
 }
 
 bool reader::has_waves(std::int64_t run_id) const
 {
-    statement q(db_, "SELECT EXISTS (SELECT 1 FROM wave_forces WHERE run_id = ?)");
-    q.bind(1, run_id);
-    return q.step() && q.column_int(0) != 0;
+    const auto vessel = vessel_of(run_id);
+    return vessel && has_waves(*vessel, run_id);
 }
 
-std::vector<event_row> reader::events(std::int64_t run_id) const
+std::vector<event_row> reader::events(const std::string& vessel_id, std::int64_t run_id) const
 {
     statement q(db_,
-        "SELECT kind, step, t, x, y, psi, u, v, r, origin, reason FROM events "
-        "WHERE run_id = ? ORDER BY rowid");
-    q.bind(1, run_id);
+        "SELECT kind, step, t, x, y, psi, u, v, r, origin, reason FROM events WHERE "
+            + key_filter("") + " ORDER BY rowid");
+    q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
     std::vector<event_row> out;
     while (q.step()) {
         event_row e;
@@ -158,13 +256,32 @@ std::vector<event_row> reader::events(std::int64_t run_id) const
     return out;
 }
 
-std::vector<dataset_row> reader::dataset(
-    const std::vector<std::int64_t>& run_ids, const std::string& condition, bool only_docked) const
+std::vector<event_row> reader::events(std::int64_t run_id) const
 {
-    std::string sql = "SELECT s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r, c.rudder, "
-                      "c.rpm FROM states s "
-                      "JOIN commands c ON c.run_id = s.run_id AND c.step = s.step "
-                      "JOIN runs r ON r.run_id = s.run_id WHERE 1";
+    const auto vessel = vessel_of(run_id);
+    return vessel ? events(*vessel, run_id) : std::vector<event_row>{};
+}
+
+std::vector<dataset_row> reader::dataset(const std::vector<std::int64_t>& run_ids,
+    const std::string& condition, bool only_docked, bool only_complete) const
+{
+    std::string sql;
+    if (version_ >= 2) {
+        sql = "SELECT s.vessel_id, s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r, "
+              "c.rudder, c.rpm FROM states s "
+              "JOIN commands c ON c.vessel_id = s.vessel_id AND c.run_id = s.run_id "
+              "AND c.step = s.step "
+              "JOIN runs r ON r.vessel_id = s.vessel_id AND r.run_id = s.run_id WHERE 1";
+        if (only_complete) {
+            sql += " AND (r.complete IS NULL OR r.complete <> 0)";
+        }
+    } else {
+        // Version 1 keeps no verdict: every run is "not decided", so only_complete keeps all.
+        sql = "SELECT COALESCE(r.vessel_id, ''), s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, "
+              "s.v, s.r, c.rudder, c.rpm FROM states s "
+              "JOIN commands c ON c.run_id = s.run_id AND c.step = s.step "
+              "JOIN runs r ON r.run_id = s.run_id WHERE 1";
+    }
     if (!condition.empty()) {
         sql += " AND r.condition = ?1";
     }
@@ -183,7 +300,7 @@ std::vector<dataset_row> reader::dataset(
         }
         sql += ")";
     }
-    sql += " ORDER BY s.run_id, s.step";
+    sql += version_ >= 2 ? " ORDER BY s.run_id, s.vessel_id, s.step" : " ORDER BY s.run_id, s.step";
     statement q(db_, sql);
     if (!condition.empty()) {
         q.bind(1, std::string_view(condition));
@@ -191,23 +308,24 @@ std::vector<dataset_row> reader::dataset(
     std::vector<dataset_row> out;
     while (q.step()) {
         dataset_row d;
-        d.run_id = q.column_int(0);
-        d.step = q.column_int(1);
-        d.t = q.column_double(2);
-        d.x = q.column_double(3);
-        d.y = q.column_double(4);
-        d.psi = q.column_double(5);
-        d.u = q.column_double(6);
-        d.v = q.column_double(7);
-        d.r = q.column_double(8);
-        d.rudder = q.column_double(9);
-        d.rpm = q.column_double(10);
-        out.push_back(d);
+        d.vessel_id = q.column_text(0);
+        d.run_id = q.column_int(1);
+        d.step = q.column_int(2);
+        d.t = q.column_double(3);
+        d.x = q.column_double(4);
+        d.y = q.column_double(5);
+        d.psi = q.column_double(6);
+        d.u = q.column_double(7);
+        d.v = q.column_double(8);
+        d.r = q.column_double(9);
+        d.rudder = q.column_double(10);
+        d.rpm = q.column_double(11);
+        out.push_back(std::move(d));
     }
     return out;
 }
 
-std::vector<gap_report> reader::gaps(std::int64_t run_id) const
+std::vector<gap_report> reader::gaps(const std::string& vessel_id, std::int64_t run_id) const
 {
     std::vector<gap_report> out;
     for (const char* table : std::array{"states", "commands", "wave_forces"}) {
@@ -216,13 +334,19 @@ std::vector<gap_report> reader::gaps(std::int64_t run_id) const
         statement q(db_,
             std::string("SELECT prev + 1, step - prev - 1 FROM (SELECT step, "
                         "LAG(step, 1, -1) OVER (ORDER BY step) AS prev FROM ")
-                + table + " WHERE run_id = ?) WHERE step - prev > 1 ORDER BY step");
-        q.bind(1, run_id);
+                + table + " WHERE " + key_filter("") + ") WHERE step - prev > 1 ORDER BY step");
+        q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
         while (q.step()) {
-            out.push_back(gap_report{run_id, table, q.column_int(0), q.column_int(1)});
+            out.push_back(gap_report{run_id, table, q.column_int(0), q.column_int(1), vessel_id});
         }
     }
     return out;
+}
+
+std::vector<gap_report> reader::gaps(std::int64_t run_id) const
+{
+    const auto vessel = vessel_of(run_id);
+    return vessel ? gaps(*vessel, run_id) : std::vector<gap_report>{};
 }
 
 std::string reader::integrity_check() const

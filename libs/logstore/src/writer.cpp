@@ -2,7 +2,10 @@
 
 #include "harbour/logstore/schema.hpp"
 
+#include <algorithm>
+#include <array>
 #include <iostream>
+#include <iterator>
 
 namespace harbour::logstore {
 
@@ -10,6 +13,108 @@ namespace {
 
 enum stream_index { stream_states = 0, stream_commands = 1, stream_waves = 2 };
 constexpr const char* stream_names[3] = {"states", "commands", "wave_forces"};
+
+// The steps logged in one stream of a run, as disjoint, non-adjacent ranges [first, end). A run
+// logged in order is one range, so this stays a handful of entries whatever the run's length.
+class step_set {
+public:
+    void insert(std::int64_t step)
+    {
+        auto next = ranges_.upper_bound(step); // first range starting after step
+        if (next != ranges_.begin()) {
+            const auto prev = std::prev(next);
+            if (prev->second > step) {
+                return; // already there
+            }
+            if (prev->second == step) {
+                prev->second = step + 1;
+                if (next != ranges_.end() && next->first == step + 1) {
+                    prev->second = next->second;
+                    ranges_.erase(next);
+                }
+                return;
+            }
+        }
+        if (next != ranges_.end() && next->first == step + 1) {
+            const std::int64_t end = next->second;
+            ranges_.erase(next);
+            ranges_.emplace(step, end);
+            return;
+        }
+        ranges_.emplace(step, step + 1);
+    }
+
+    // Adds first..last (inclusive), merging with what is there.
+    void insert_range(std::int64_t first, std::int64_t last)
+    {
+        // Ranges come from the file once per run, a few of them: one insert per step would do,
+        // but a long run would make that a loop over thousands.
+        std::int64_t end = last + 1;
+        auto it = ranges_.upper_bound(first);
+        if (it != ranges_.begin() && std::prev(it)->second >= first) {
+            --it;
+            first = std::min(first, it->first);
+        }
+        while (it != ranges_.end() && it->first <= end) {
+            end = std::max(end, it->second);
+            it = ranges_.erase(it);
+        }
+        ranges_.emplace(first, end);
+    }
+
+    // One past the largest step, 0 when empty: the next step expected in order.
+    std::int64_t end() const { return ranges_.empty() ? 0 : ranges_.rbegin()->second; }
+
+    // The holes in first..last, as inclusive ranges.
+    std::vector<std::pair<std::int64_t, std::int64_t>> missing(
+        std::int64_t first, std::int64_t last) const
+    {
+        std::vector<std::pair<std::int64_t, std::int64_t>> holes;
+        std::int64_t cursor = first;
+        auto it = ranges_.upper_bound(first);
+        if (it != ranges_.begin() && std::prev(it)->second > first) {
+            cursor = std::prev(it)->second;
+        }
+        for (; it != ranges_.end() && it->first <= last; ++it) {
+            if (it->first > cursor) {
+                holes.emplace_back(cursor, it->first - 1);
+            }
+            cursor = std::max(cursor, it->second);
+        }
+        if (cursor <= last) {
+            holes.emplace_back(cursor, last);
+        }
+        return holes;
+    }
+
+private:
+    std::map<std::int64_t, std::int64_t> ranges_; // first → one past the last
+};
+
+// "states 1495..1795 missing (of 0..1795)"; a long list of holes is cut after a few.
+std::string describe_missing(const char* stream,
+    const std::vector<std::pair<std::int64_t, std::int64_t>>& holes, std::int64_t last)
+{
+    constexpr std::size_t shown = 8;
+    std::string out = stream;
+    for (std::size_t i = 0; i < holes.size() && i < shown; ++i) {
+        out += i == 0 ? " " : ", ";
+        out += std::to_string(holes[i].first);
+        if (holes[i].second != holes[i].first) {
+            out += "..";
+            out += std::to_string(holes[i].second);
+        }
+    }
+    if (holes.size() > shown) {
+        out += " (+";
+        out += std::to_string(holes.size() - shown);
+        out += " more ranges)";
+    }
+    out += " missing (of 0..";
+    out += std::to_string(last);
+    out += ')';
+    return out;
+}
 
 database open_for_writing(const std::string& path)
 {
@@ -28,7 +133,41 @@ database open_for_writing(const std::string& path)
     return db;
 }
 
+std::string count_sql(const char* table)
+{
+    return std::string("SELECT COUNT(*), MAX(step) FROM ") + table
+        + " WHERE vessel_id = ? AND run_id = ?";
+}
+
+// The contiguous ranges of steps of a stream ("gaps and islands": step − row number is constant
+// along a range), one row per range.
+std::string islands_sql(const char* table)
+{
+    return std::string("SELECT MIN(step), MAX(step) FROM (SELECT step, step - ROW_NUMBER() "
+                       "OVER (ORDER BY step) AS island FROM ")
+        + table + " WHERE vessel_id = ? AND run_id = ?) GROUP BY island";
+}
+
 } // namespace
+
+struct writer::run_track {
+    bool row_known = false; // the run's row exists
+    // Steps logged per stream, read from the file on first use (before this writer's first
+    // insert into it), then kept up to date in memory.
+    std::array<std::optional<step_set>, 3> streams;
+    // The terminal event that is the run's outcome, read from the file on first use.
+    struct terminal_event {
+        std::string kind;
+        std::int64_t step = 0;
+        std::string origin;
+    };
+    bool terminal_loaded = false;
+    std::optional<terminal_event> terminal;
+    // From the run's row, on first use: its condition and the verdict stored (runs.complete).
+    bool row_loaded = false;
+    std::string condition;
+    std::optional<bool> stored;
+};
 
 bool is_terminal(const std::string& kind)
 {
@@ -36,41 +175,58 @@ bool is_terminal(const std::string& kind)
         || kind == outcome_fault || kind == outcome_stopped;
 }
 
+std::string to_string(const run_key& key)
+{
+    return key.vessel_id + "/" + std::to_string(key.run_id);
+}
+
 writer::writer(const std::string& path, writer_options options)
     : db_(open_for_writing(path))
     , options_(options)
-    , insert_run_(db_, "INSERT OR IGNORE INTO runs (run_id, vessel_id) VALUES (?, ?)")
+    , insert_run_(db_, "INSERT OR IGNORE INTO runs (vessel_id, run_id) VALUES (?, ?)")
     , update_run_(db_,
-          "UPDATE runs SET vessel_id = ?, condition = ?, x0 = ?, y0 = ?, psi0 = ?, "
+          "UPDATE runs SET condition = ?, x0 = ?, y0 = ?, psi0 = ?, "
           "u0 = ?, v0 = ?, r0 = ?, commander = ?, mode = ?, seed = ?, dt = ?, "
           "substeps = ?, wave_json = ?, warp = ?, time_limit_s = ? "
-          "WHERE run_id = ?")
+          "WHERE vessel_id = ? AND run_id = ?")
     , update_goal_(db_,
           "UPDATE runs SET goal_x = ?, goal_y = ?, goal_psi = ?, tolerance = ? "
-          "WHERE run_id = ?")
+          "WHERE vessel_id = ? AND run_id = ?")
     , insert_state_(db_,
-          "INSERT OR IGNORE INTO states (run_id, step, t, x, y, psi, u, v, r) "
-          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)")
+          "INSERT OR IGNORE INTO states (vessel_id, run_id, step, t, x, y, psi, u, v, r) "
+          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
     , insert_command_(db_,
-          "INSERT OR IGNORE INTO commands (run_id, step, t, rudder, rpm, source) "
-          "VALUES (?, ?, ?, ?, ?, ?)")
+          "INSERT OR IGNORE INTO commands (vessel_id, run_id, step, t, rudder, rpm, source) "
+          "VALUES (?, ?, ?, ?, ?, ?, ?)")
     , insert_wave_(db_,
-          "INSERT OR IGNORE INTO wave_forces (run_id, step, t, x_n, y_n, n_nm, "
-          "eta_surge_m, eta_sway_m, eta_yaw_rad) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)")
+          "INSERT OR IGNORE INTO wave_forces (vessel_id, run_id, step, t, x_n, y_n, n_nm, "
+          "eta_surge_m, eta_sway_m, eta_yaw_rad) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
     , insert_event_(db_,
-          "INSERT INTO events (run_id, kind, step, t, x, y, psi, u, v, r, origin, "
-          "reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+          "INSERT INTO events (vessel_id, run_id, kind, step, t, x, y, psi, u, v, r, origin, "
+          "reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
     ,
     // The first terminal event wins; STOPPED only while nothing else came (the brief's rule).
     set_outcome_(db_,
         "UPDATE runs SET outcome = ?1, time_s = ?2, reason = ?3, origin = ?4 "
-        "WHERE run_id = ?5 AND (outcome IS NULL OR (outcome = 'STOPPED' AND "
+        "WHERE vessel_id = ?5 AND run_id = ?6 AND (outcome IS NULL OR (outcome = 'STOPPED' AND "
         "?1 <> 'STOPPED'))")
-    , count_stream_{statement(db_, "SELECT COUNT(*), MAX(step) FROM states WHERE run_id = ?"),
-          statement(db_, "SELECT COUNT(*), MAX(step) FROM commands WHERE run_id = ?"),
-          statement(db_, "SELECT COUNT(*), MAX(step) FROM wave_forces WHERE run_id = ?")}
-    , set_steps_gaps_(db_, "UPDATE runs SET steps = ?, gaps = ? WHERE run_id = ?")
-    , find_event_(db_, "SELECT 1 FROM events WHERE run_id = ? AND kind = ? AND step = ?")
+    , count_stream_{statement(db_, count_sql("states")), statement(db_, count_sql("commands")),
+          statement(db_, count_sql("wave_forces"))}
+    , islands_{statement(db_, islands_sql("states")), statement(db_, islands_sql("commands")),
+          statement(db_, islands_sql("wave_forces"))}
+    , set_steps_gaps_(db_, "UPDATE runs SET steps = ?, gaps = ? WHERE vessel_id = ? AND run_id = ?")
+    , find_event_(
+          db_, "SELECT 1 FROM events WHERE vessel_id = ? AND run_id = ? AND kind = ? AND step = ?")
+    ,
+    // The same rule as set_outcome_, over the events already logged: the first non-STOPPED
+    // terminal event, else the first STOPPED (rowid order is arrival order).
+    find_terminal_(db_,
+        "SELECT kind, step, origin FROM events WHERE vessel_id = ? AND run_id = ? AND kind IN "
+        "('DOCKED', 'TIMEOUT', 'ABORTED', 'FAULT', 'STOPPED') "
+        "ORDER BY kind = 'STOPPED', rowid LIMIT 1")
+    , find_row_(db_, "SELECT condition, complete FROM runs WHERE vessel_id = ? AND run_id = ?")
+    , set_complete_(db_,
+          "UPDATE runs SET complete = ?, complete_detail = ? WHERE vessel_id = ? AND run_id = ?")
 {
 }
 
@@ -93,51 +249,65 @@ void writer::begin_batch()
     }
 }
 
-void writer::ensure_run(std::int64_t run_id, const std::string& vessel_id)
+writer::run_track& writer::track_of(const run_key& key)
 {
-    if (runs_known_.count(run_id) != 0) {
-        return;
+    auto it = runs_.find(key);
+    if (it == runs_.end()) {
+        it = runs_.emplace(key, std::make_unique<run_track>()).first;
     }
-    insert_run_.bind(1, run_id).bind(2, std::string_view(vessel_id));
-    insert_run_.run();
-    if (db_.changes() > 0) {
-        ++counters_.runs;
+    return *it->second;
+}
+
+writer::run_track& writer::ensure_run(const run_key& key)
+{
+    run_track& t = track_of(key);
+    if (!t.row_known) {
+        insert_run_.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
+        insert_run_.run();
+        if (db_.changes() > 0) {
+            ++counters_.runs;
+        }
+        t.row_known = true;
     }
-    runs_known_.insert(run_id);
+    return t;
 }
 
 void writer::begin_run(const run_info& run)
 {
     begin_batch();
-    ensure_run(run.run_id, run.vessel_id);
+    const run_key key = run.key();
+    run_track& t = ensure_run(key);
     auto& q = update_run_;
-    q.bind(1, std::string_view(run.vessel_id))
-        .bind(2, std::string_view(run.condition))
-        .bind(3, run.x0)
-        .bind(4, run.y0)
-        .bind(5, run.psi0)
-        .bind(6, run.u0)
-        .bind(7, run.v0)
-        .bind(8, run.r0)
-        .bind(9, std::string_view(run.commander))
-        .bind(10, std::string_view(run.mode))
-        .bind(11, run.seed)
-        .bind(12, run.dt)
-        .bind(13, run.substeps)
-        .bind(14, std::string_view(run.wave_json))
-        .bind(15, run.warp)
-        .bind(16, run.time_limit_s)
-        .bind(17, run.run_id);
+    q.bind(1, std::string_view(run.condition))
+        .bind(2, run.x0)
+        .bind(3, run.y0)
+        .bind(4, run.psi0)
+        .bind(5, run.u0)
+        .bind(6, run.v0)
+        .bind(7, run.r0)
+        .bind(8, std::string_view(run.commander))
+        .bind(9, std::string_view(run.mode))
+        .bind(10, run.seed)
+        .bind(11, run.dt)
+        .bind(12, run.substeps)
+        .bind(13, std::string_view(run.wave_json))
+        .bind(14, run.warp)
+        .bind(15, run.time_limit_s)
+        .bind(16, std::string_view(key.vessel_id))
+        .bind(17, key.run_id);
     q.run();
+    // Not loaded yet: the first load reads the row, which now holds it.
+    t.condition = run.condition;
     if (run.goal_x && run.goal_y && run.goal_psi && run.tolerance) {
         update_goal_.bind(1, *run.goal_x)
             .bind(2, *run.goal_y)
             .bind(3, *run.goal_psi)
             .bind(4, *run.tolerance)
-            .bind(5, run.run_id);
+            .bind(5, std::string_view(key.vessel_id))
+            .bind(6, key.run_id);
         update_goal_.run();
     }
-    dirty_runs_.insert(run.run_id);
+    dirty_runs_.insert(key);
     after_add();
 }
 
@@ -145,101 +315,132 @@ void writer::set_goal(std::int64_t run_id, const std::string& vessel_id, double 
     double psi, double tolerance)
 {
     begin_batch();
-    ensure_run(run_id, vessel_id);
-    update_goal_.bind(1, x).bind(2, y).bind(3, psi).bind(4, tolerance).bind(5, run_id);
+    const run_key key{vessel_id, run_id};
+    ensure_run(key);
+    update_goal_.bind(1, x)
+        .bind(2, y)
+        .bind(3, psi)
+        .bind(4, tolerance)
+        .bind(5, std::string_view(vessel_id))
+        .bind(6, run_id);
     update_goal_.run();
     after_add();
 }
 
-void writer::track(std::int64_t run_id, int stream, std::int64_t step)
+void writer::load_stream(const run_key& key, run_track& t, int stream)
 {
-    const auto key = std::make_pair(run_id, stream);
-    auto it = next_step_.find(key);
-    if (it == next_step_.end()) {
-        // First sample of this stream since the writer opened: continue after whatever an
-        // earlier logger committed for the run (a restart in the middle of a run).
-        auto& q = count_stream_[stream];
-        q.bind(1, run_id);
-        std::int64_t expected = 0;
-        if (q.step() && !q.is_null(1)) {
-            expected = q.column_int(1) + 1;
-        }
-        q.reset();
-        it = next_step_.emplace(key, expected).first;
+    if (t.streams[static_cast<std::size_t>(stream)]) {
+        return;
     }
-    if (step > it->second) {
-        gap_report g{run_id, stream_names[stream], it->second, step - it->second};
+    // What an earlier logger committed for the run (a restart in the middle of a run, or a run
+    // decided after a restart). Read before this writer's first insert into the stream.
+    step_set steps;
+    auto& q = islands_[stream];
+    q.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
+    while (q.step()) {
+        steps.insert_range(q.column_int(0), q.column_int(1));
+    }
+    q.reset();
+    t.streams[static_cast<std::size_t>(stream)] = std::move(steps);
+}
+
+void writer::track(const run_key& key, run_track& t, int stream, std::int64_t step)
+{
+    load_stream(key, t, stream);
+    // Live gap detection: the next expected step continues after the largest one logged.
+    const std::int64_t expected = t.streams[static_cast<std::size_t>(stream)]->end();
+    if (step > expected) {
+        gap_report g{key.run_id, stream_names[stream], expected, step - expected, key.vessel_id};
         counters_.missing_steps += g.count;
         new_gaps_.push_back(std::move(g));
     }
-    if (step >= it->second) {
-        it->second = step + 1;
-    }
 }
 
-void writer::insert_sample(statement& insert, std::int64_t run_id, const std::string& vessel_id,
-    int stream, std::int64_t step, std::int64_t& added)
+void writer::insert_sample(
+    statement& insert, const run_key& key, int stream, std::int64_t step, std::int64_t& added)
 {
     begin_batch();
-    ensure_run(run_id, vessel_id);
+    run_track& t = ensure_run(key);
     // Before the insert: the first sample of a stream looks up what is already logged.
-    track(run_id, stream, step);
+    track(key, t, stream, step);
     insert.run();
     if (db_.changes() == 0) {
         ++counters_.duplicates;
     } else {
         ++added;
+        t.streams[static_cast<std::size_t>(stream)]->insert(step);
     }
-    dirty_runs_.insert(run_id);
+    dirty_runs_.insert(key);
     after_add();
 }
 
 void writer::add_state(const state_row& s, const std::string& vessel_id)
 {
-    insert_state_.bind(1, s.run_id)
-        .bind(2, s.step)
-        .bind(3, s.t)
-        .bind(4, s.x)
-        .bind(5, s.y)
-        .bind(6, s.psi)
-        .bind(7, s.u)
-        .bind(8, s.v)
-        .bind(9, s.r);
-    insert_sample(insert_state_, s.run_id, vessel_id, stream_states, s.step, counters_.states);
+    insert_state_.bind(1, std::string_view(vessel_id))
+        .bind(2, s.run_id)
+        .bind(3, s.step)
+        .bind(4, s.t)
+        .bind(5, s.x)
+        .bind(6, s.y)
+        .bind(7, s.psi)
+        .bind(8, s.u)
+        .bind(9, s.v)
+        .bind(10, s.r);
+    insert_sample(insert_state_, {vessel_id, s.run_id}, stream_states, s.step, counters_.states);
 }
 
 void writer::add_command(const command_row& c, const std::string& vessel_id)
 {
-    insert_command_.bind(1, c.run_id)
-        .bind(2, c.step)
-        .bind(3, c.t)
-        .bind(4, c.rudder)
-        .bind(5, c.rpm)
-        .bind(6, std::string_view(c.source));
+    insert_command_.bind(1, std::string_view(vessel_id))
+        .bind(2, c.run_id)
+        .bind(3, c.step)
+        .bind(4, c.t)
+        .bind(5, c.rudder)
+        .bind(6, c.rpm)
+        .bind(7, std::string_view(c.source));
     insert_sample(
-        insert_command_, c.run_id, vessel_id, stream_commands, c.step, counters_.commands);
+        insert_command_, {vessel_id, c.run_id}, stream_commands, c.step, counters_.commands);
 }
 
 void writer::add_wave(const wave_row& w, const std::string& vessel_id)
 {
-    insert_wave_.bind(1, w.run_id)
-        .bind(2, w.step)
-        .bind(3, w.t)
-        .bind(4, w.x_n)
-        .bind(5, w.y_n)
-        .bind(6, w.n_nm)
-        .bind(7, w.eta_surge_m)
-        .bind(8, w.eta_sway_m)
-        .bind(9, w.eta_yaw_rad);
-    insert_sample(insert_wave_, w.run_id, vessel_id, stream_waves, w.step, counters_.waves);
+    insert_wave_.bind(1, std::string_view(vessel_id))
+        .bind(2, w.run_id)
+        .bind(3, w.step)
+        .bind(4, w.t)
+        .bind(5, w.x_n)
+        .bind(6, w.y_n)
+        .bind(7, w.n_nm)
+        .bind(8, w.eta_surge_m)
+        .bind(9, w.eta_sway_m)
+        .bind(10, w.eta_yaw_rad);
+    insert_sample(insert_wave_, {vessel_id, w.run_id}, stream_waves, w.step, counters_.waves);
+}
+
+void writer::load_terminal(const run_key& key, run_track& t)
+{
+    if (t.terminal_loaded) {
+        return;
+    }
+    find_terminal_.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
+    if (find_terminal_.step()) {
+        t.terminal = run_track::terminal_event{find_terminal_.column_text(0),
+            find_terminal_.column_int(1), find_terminal_.column_text(2)};
+    }
+    find_terminal_.reset();
+    t.terminal_loaded = true;
 }
 
 void writer::add_event(const event_row& e, const std::string& vessel_id)
 {
     begin_batch();
-    ensure_run(e.run_id, vessel_id);
+    const run_key key{vessel_id, e.run_id};
+    run_track& t = ensure_run(key);
     // RunEvents are TRANSIENT_LOCAL: a restarted logger receives the old ones again.
-    find_event_.bind(1, e.run_id).bind(2, std::string_view(e.kind)).bind(3, e.step);
+    find_event_.bind(1, std::string_view(vessel_id))
+        .bind(2, e.run_id)
+        .bind(3, std::string_view(e.kind))
+        .bind(4, e.step);
     const bool seen = find_event_.step();
     find_event_.reset();
     if (seen) {
@@ -247,33 +448,138 @@ void writer::add_event(const event_row& e, const std::string& vessel_id)
         after_add();
         return;
     }
-    insert_event_.bind(1, e.run_id)
-        .bind(2, std::string_view(e.kind))
-        .bind(3, e.step)
-        .bind(4, e.t)
-        .bind(5, e.x)
-        .bind(6, e.y)
-        .bind(7, e.psi)
-        .bind(8, e.u)
-        .bind(9, e.v)
-        .bind(10, e.r)
-        .bind(11, std::string_view(e.origin))
-        .bind(12, std::string_view(e.reason));
+    insert_event_.bind(1, std::string_view(vessel_id))
+        .bind(2, e.run_id)
+        .bind(3, std::string_view(e.kind))
+        .bind(4, e.step)
+        .bind(5, e.t)
+        .bind(6, e.x)
+        .bind(7, e.y)
+        .bind(8, e.psi)
+        .bind(9, e.u)
+        .bind(10, e.v)
+        .bind(11, e.r)
+        .bind(12, std::string_view(e.origin))
+        .bind(13, std::string_view(e.reason));
     insert_event_.run();
     ++counters_.events;
-    dirty_runs_.insert(e.run_id);
+    dirty_runs_.insert(key);
     if (is_terminal(e.kind)) {
+        if (!t.terminal_loaded) {
+            // Reads the events logged, this one included: the same rule as below.
+            load_terminal(key, t);
+        } else if (!t.terminal
+            || (t.terminal->kind == outcome_stopped && e.kind != outcome_stopped)) {
+            t.terminal = run_track::terminal_event{e.kind, e.step, e.origin};
+        }
         set_outcome_.bind(1, std::string_view(e.kind))
             .bind(2, e.t)
             .bind(3, std::string_view(e.reason))
             .bind(4, std::string_view(e.origin))
-            .bind(5, e.run_id);
+            .bind(5, std::string_view(vessel_id))
+            .bind(6, e.run_id);
         set_outcome_.run();
         // A run's end is the moment a reader (the campaign, a test) looks: commit it now.
         commit();
         return;
     }
     after_add();
+}
+
+void writer::load_row(const run_key& key, run_track& t)
+{
+    if (t.row_loaded) {
+        return;
+    }
+    find_row_.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
+    if (find_row_.step()) {
+        t.condition = find_row_.column_text(0);
+        if (!find_row_.is_null(1)) {
+            t.stored = find_row_.column_int(1) != 0;
+        }
+    }
+    find_row_.reset();
+    t.row_loaded = true;
+}
+
+void writer::store_verdict(const run_key& key, run_track& t, const run_verdict& v)
+{
+    begin_batch();
+    set_complete_.bind(1, std::int64_t{v.complete ? 1 : 0});
+    if (v.complete) {
+        set_complete_.bind(2, nullptr);
+    } else {
+        set_complete_.bind(2, std::string_view(v.detail));
+    }
+    set_complete_.bind(3, std::string_view(key.vessel_id)).bind(4, key.run_id);
+    set_complete_.run();
+    t.stored = v.complete;
+    // The verdict is what the logger's bookkeeping and the campaign wait for: on disk now.
+    commit();
+}
+
+std::optional<run_verdict> writer::finish_run(
+    const std::string& vessel_id, std::int64_t run_id, bool force)
+{
+    const run_key key{vessel_id, run_id};
+    // A run this writer has not seen gets a tracking entry, never a row: an unknown run has no
+    // terminal event, so nothing is stored for it.
+    run_track& t = track_of(key);
+    load_terminal(key, t);
+    if (!t.terminal) {
+        return std::nullopt;
+    }
+    load_row(key, t);
+    run_verdict v;
+    v.last_state_step = t.terminal->origin == "plant" ? t.terminal->step : t.terminal->step + 1;
+    if (t.stored == true) {
+        // Never 1 into 0: samples are never removed, so what was complete stays complete (a
+        // STOPPED outcome replaced by a later DOCKED does not reopen the question).
+        v.complete = true;
+        return v;
+    }
+    const std::int64_t last = v.last_state_step;
+    struct need {
+        int stream;
+        std::int64_t last;
+    };
+    std::vector<need> needs{{stream_states, last}, {stream_commands, last - 1}};
+    if (t.condition == "waves") {
+        needs.push_back({stream_waves, last - 1});
+    }
+    std::string detail;
+    for (const auto& n : needs) {
+        if (n.last < 0) {
+            continue;
+        }
+        load_stream(key, t, n.stream);
+        const auto holes = t.streams[static_cast<std::size_t>(n.stream)]->missing(0, n.last);
+        if (!holes.empty()) {
+            if (!detail.empty()) {
+                detail += "; ";
+            }
+            detail += describe_missing(stream_names[n.stream], holes, n.last);
+        }
+    }
+    v.complete = detail.empty();
+    if (!v.complete && !force) {
+        return std::nullopt;
+    }
+    v.detail = std::move(detail);
+    store_verdict(key, t, v);
+    return v;
+}
+
+std::vector<std::pair<std::string, std::int64_t>> writer::undecided_runs() const
+{
+    statement q(db_,
+        "SELECT vessel_id, run_id FROM runs WHERE outcome IS NOT NULL AND complete IS NULL "
+        "ORDER BY run_id, vessel_id");
+    std::vector<std::pair<std::string, std::int64_t>> out;
+    while (q.step()) {
+        out.emplace_back(q.column_text(0), q.column_int(1));
+    }
+    return out;
 }
 
 void writer::after_add()
@@ -297,14 +603,14 @@ void writer::flush()
     commit();
 }
 
-void writer::refresh_run(std::int64_t run_id)
+void writer::refresh_run(const run_key& key)
 {
     // Authoritative gap count from what is committed: every stream must hold steps 0..max.
     std::int64_t gaps = 0;
     std::optional<std::int64_t> last_state;
     for (int s = 0; s < 3; ++s) {
         auto& q = count_stream_[s];
-        q.bind(1, run_id);
+        q.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
         if (q.step() && !q.is_null(1)) {
             const std::int64_t count = q.column_int(0);
             const std::int64_t max = q.column_int(1);
@@ -315,7 +621,10 @@ void writer::refresh_run(std::int64_t run_id)
         }
         q.reset();
     }
-    set_steps_gaps_.bind(1, last_state).bind(2, gaps).bind(3, run_id);
+    set_steps_gaps_.bind(1, last_state)
+        .bind(2, gaps)
+        .bind(3, std::string_view(key.vessel_id))
+        .bind(4, key.run_id);
     set_steps_gaps_.run();
 }
 
@@ -324,8 +633,8 @@ void writer::commit()
     if (!in_batch_) {
         return;
     }
-    for (std::int64_t run_id : dirty_runs_) {
-        refresh_run(run_id);
+    for (const run_key& key : dirty_runs_) {
+        refresh_run(key);
     }
     db_.exec("COMMIT");
     in_batch_ = false;

@@ -2,6 +2,7 @@
 // The rows of a harbour log database (docs/logging.md). Plain values in SI units and radians,
 // exactly as they travel on the wire; degrees appear only in the CLI's output.
 
+#include <compare>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -18,6 +19,16 @@ inline constexpr const char* event_started = "STARTED";
 
 // True for DOCKED, TIMEOUT, ABORTED, FAULT and STOPPED (every kind but STARTED).
 bool is_terminal(const std::string& kind);
+
+// What identifies a run in a log: several vessels may use the same run ids.
+struct run_key {
+    std::string vessel_id;
+    std::int64_t run_id = 0;
+    auto operator<=>(const run_key&) const = default;
+};
+
+// "boat1/7": how the CLI names a run when the vessel matters.
+std::string to_string(const run_key& key);
 
 // One row of `runs`: what the run was asked to do (from RunControl and DockingGoal) and how it
 // ended (from its first terminal RunEvent). The outcome fields are empty while it runs.
@@ -47,6 +58,12 @@ struct run_info {
     std::optional<std::string> reason; // of the terminal event
     std::optional<std::string> origin; // process that raised the terminal event
     std::int64_t gaps = 0; // missing steps found in states/commands/wave_forces
+    // Whether every sample the run must have is logged (writer::finish_run); empty while not
+    // decided (a run going on, a logger that never decided, a version-1 log).
+    std::optional<bool> complete;
+    std::optional<std::string> complete_detail; // what is missing when complete is false
+
+    run_key key() const { return {vessel_id, run_id}; }
 };
 
 // ShipState k of a run (earth pose, body velocity).
@@ -98,6 +115,7 @@ struct gap_report {
     std::string stream; // "states" | "commands" | "wave_forces"
     std::int64_t first_missing = 0;
     std::int64_t count = 0;
+    std::string vessel_id; // the run's vessel
 };
 
 // One exported step: state k with the command and wave force that answered it. `command` and
@@ -108,8 +126,9 @@ struct step_row {
     std::optional<wave_row> wave;
 };
 
-// One training sample (states ⋈ commands on run_id, step).
+// One training sample (states ⋈ commands on vessel_id, run_id, step).
 struct dataset_row {
+    std::string vessel_id;
     std::int64_t run_id = 0;
     std::int64_t step = 0;
     double t = 0;

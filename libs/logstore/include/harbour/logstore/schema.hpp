@@ -1,19 +1,28 @@
 #pragma once
-// The log schema (docs/logging.md). Owned here: the writer creates it, readers check it.
+// The log schema (docs/logging.md). Owned here: the writer creates it (migrating an older file),
+// readers check it and read every version they know.
 
 #include "harbour/logstore/sqlite.hpp"
 
 namespace harbour::logstore {
 
 // Schema version stored in PRAGMA user_version; readers refuse a newer one.
-inline constexpr int schema_version = 1;
+//   1: runs keyed by run_id alone.
+//   2: runs, states, commands, wave_forces and events keyed by (vessel_id, run_id); runs.complete
+//      and runs.complete_detail.
+inline constexpr int schema_version = 2;
 
-// Creates every table that is missing (idempotent) and sets user_version. Throws bad_database
-// when the file is damaged or holds a newer schema.
+// The version-1 schema, exactly as version-1 writers created it: kept so that tests can build a
+// version-1 file and check the migration.
+extern const char* const schema_v1_sql;
+
+// Creates every table that is missing (idempotent) and sets user_version; a version-1 file is
+// migrated to version 2 in one transaction. Throws bad_database when the file is damaged or holds
+// a newer schema.
 void ensure_schema(database& db);
 
-// Checks that the file is a harbour log (tables present, version known). Throws bad_database
-// with a one-line reason otherwise. Reads only.
-void check_schema(const database& db);
+// Checks that the file is a harbour log (tables present, version known) and returns its schema
+// version (1 or 2). Throws bad_database with a one-line reason otherwise. Reads only.
+int check_schema(const database& db);
 
 } // namespace harbour::logstore

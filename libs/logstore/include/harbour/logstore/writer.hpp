@@ -16,8 +16,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <memory>
+#include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace harbour::logstore {
@@ -30,9 +33,16 @@ struct writer_options {
 // What the writer has done, for the one-line summary at exit.
 struct writer_counters {
     std::int64_t states = 0, commands = 0, waves = 0, events = 0, runs = 0;
-    std::int64_t duplicates = 0; // samples whose (run_id, step) was already logged (ignored)
+    std::int64_t duplicates = 0; // samples whose (vessel, run, step) was already logged (ignored)
     std::int64_t missing_steps = 0; // steps found missing (sum of every gap_report::count)
     std::int64_t commits = 0;
+};
+
+// The writer's verdict on a run's log (writer::finish_run).
+struct run_verdict {
+    bool complete = false;
+    std::string detail; // empty when complete; else what is missing, human-readable
+    std::int64_t last_state_step = -1; // the last state step the run must have
 };
 
 class writer {
@@ -45,22 +55,49 @@ public:
     writer(const writer&) = delete;
     writer& operator=(const writer&) = delete;
 
-    // Records what a RunControl START asked for. Inserts the run or updates its parameters;
-    // never touches the outcome of a run already logged (a restarted logger sees the
-    // TRANSIENT_LOCAL START again).
+    // Records what a RunControl START asked for; run.vessel_id and run.run_id are the key. Inserts
+    // the run or updates its parameters; never touches the outcome of a run already logged (a
+    // restarted logger sees the TRANSIENT_LOCAL START again).
     void begin_run(const run_info& run);
     // Records the berth of a DockingGoal for a run (creates the run row when it is new).
     void set_goal(std::int64_t run_id, const std::string& vessel_id, double x, double y, double psi,
         double tolerance);
 
+    // Samples of the run (vessel_id, sample.run_id). Gaps and duplicates are per vessel, run and
+    // stream: two vessels may use the same run ids. `vessel_id` defaults to "" for old callers,
+    // which is then the vessel of the key like any other.
     void add_state(const state_row& s, const std::string& vessel_id = {});
     void add_command(const command_row& c, const std::string& vessel_id = {});
     void add_wave(const wave_row& w, const std::string& vessel_id = {});
-    // Stores the event (an event of the same run, kind and step already logged is a duplicate:
-    // a restarted logger receives the TRANSIENT_LOCAL history again); the first terminal one
-    // (DOCKED, TIMEOUT, ABORTED, FAULT; STOPPED only while nothing else came) sets the run's
-    // outcome, time_s, reason. Commits at once.
+    // Stores the event (an event of the same vessel, run, kind and step already logged is a
+    // duplicate: a restarted logger receives the TRANSIENT_LOCAL history again); the first
+    // terminal one (DOCKED, TIMEOUT, ABORTED, FAULT; STOPPED only while nothing else came) sets
+    // the run's outcome, time_s, reason. Commits at once.
     void add_event(const event_row& e, const std::string& vessel_id = {});
+
+    // The verdict on (vessel, run) once its terminal event (the one that is the outcome) has been
+    // added:
+    //  - expected last state step L: the terminal event's step k if its origin is "plant", else
+    //    k + 1 (a commander that ends a run at state k answers it, and the plant publishes state
+    //    k+1 last);
+    //  - complete when states 0..L are all logged, commands 0..L-1 are all logged, and for a run
+    //    whose condition is "waves" wave_forces 0..L-1 are all logged (extra samples beyond are
+    //    fine).
+    // Returns nullopt while the terminal event has not come, or while something is missing and
+    // `force` is false (more may still arrive). With force = true it always decides (incomplete,
+    // with detail, if anything is missing). When it decides, it stores runs.complete /
+    // runs.complete_detail and commits at once. Deciding twice is harmless: a later call may turn
+    // 0 into 1 if the missing samples arrived meanwhile, never 1 into 0 (a run found complete
+    // stays complete, and the call returns that verdict).
+    // Cheap to call after every sample of an ended run: the steps logged are tracked in memory
+    // (read from the file once per run and stream, so a new writer on an existing file decides
+    // runs logged by an earlier one).
+    std::optional<run_verdict> finish_run(
+        const std::string& vessel_id, std::int64_t run_id, bool force);
+    // Runs with a terminal event whose verdict is not stored yet, as (vessel, run_id), ordered by
+    // run_id then vessel: for the logger's bookkeeping (a restarted logger finds the runs an
+    // earlier one left undecided).
+    std::vector<std::pair<std::string, std::int64_t>> undecided_runs() const;
 
     // Commits when the batch interval has passed since the batch began. Call it from the
     // service's loop when idle, so that a quiet system still commits on time.
@@ -75,16 +112,26 @@ public:
     const std::string& path() const { return db_.path(); }
 
 private:
-    void ensure_run(std::int64_t run_id, const std::string& vessel_id);
+    struct run_track; // what the writer knows of one run (writer.cpp)
+
+    // The run's tracking entry (created empty, filled lazily from the file).
+    run_track& track_of(const run_key& key);
+    // track_of, plus the run's row (inserted when new).
+    run_track& ensure_run(const run_key& key);
     void begin_batch();
     void after_add();
     void commit();
-    void refresh_run(std::int64_t run_id);
-    void track(std::int64_t run_id, int stream, std::int64_t step);
+    void refresh_run(const run_key& key);
+    // The live gap check, before the insert; loads the stream's steps from the file first.
+    void track(const run_key& key, run_track& t, int stream, std::int64_t step);
+    void load_stream(const run_key& key, run_track& t, int stream);
+    void load_terminal(const run_key& key, run_track& t);
+    void load_row(const run_key& key, run_track& t);
+    void store_verdict(const run_key& key, run_track& t, const run_verdict& v);
     // The shared part of add_state/add_command/add_wave, with `insert` already bound: batch,
     // run row, gap tracking (before the insert), insert, duplicate or `added` count.
-    void insert_sample(statement& insert, std::int64_t run_id, const std::string& vessel_id,
-        int stream, std::int64_t step, std::int64_t& added);
+    void insert_sample(
+        statement& insert, const run_key& key, int stream, std::int64_t step, std::int64_t& added);
 
     database db_;
     writer_options options_;
@@ -98,16 +145,18 @@ private:
     statement insert_event_;
     statement set_outcome_;
     statement count_stream_[3];
+    statement islands_[3];
     statement set_steps_gaps_;
     statement find_event_;
+    statement find_terminal_;
+    statement find_row_;
+    statement set_complete_;
 
     bool in_batch_ = false;
     std::size_t pending_ = 0;
     std::chrono::steady_clock::time_point batch_start_{};
-    std::set<std::int64_t> runs_known_; // run rows known to exist
-    std::set<std::int64_t> dirty_runs_; // runs with samples in the open batch
-    // Next expected step per (run, stream): live gap detection.
-    std::map<std::pair<std::int64_t, int>, std::int64_t> next_step_;
+    std::map<run_key, std::unique_ptr<run_track>> runs_;
+    std::set<run_key> dirty_runs_; // runs with samples in the open batch
     std::vector<gap_report> new_gaps_;
     writer_counters counters_;
 };
