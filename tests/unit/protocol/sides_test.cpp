@@ -1,0 +1,244 @@
+// The commander and wave-provider sides, the freshness guard and the readiness check, without DDS.
+
+#include "harbour/common/error.hpp"
+#include "harbour/protocol/commander_run.hpp"
+#include "harbour/protocol/freshness.hpp"
+#include "harbour/protocol/peers.hpp"
+#include "harbour/protocol/wave_run.hpp"
+#include "protocol_fixture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace hp = harbour::protocol;
+using namespace harbour::protocol::test;
+
+namespace {
+
+hp::state_sample state_at(std::uint32_t run, std::int64_t step, double x = 0.0, double y = 0.0,
+    double psi = 0.0, const std::string& vessel = "boat1")
+{
+    hp::state_sample s;
+    s.vessel = vessel;
+    s.run_id = run;
+    s.step = step;
+    s.t_s = 0.1 * static_cast<double>(step);
+    s.s.x = x;
+    s.s.y = y;
+    s.s.psi = psi;
+    return s;
+}
+
+// Counts its calls; rudder = the step number, so answers can be told apart.
+struct counting_policy : hp::policy {
+    int calls = 0;
+    bool throw_next = false;
+    harbour::dynamics::command command(
+        const harbour::dynamics::state&, const harbour::guidance::docking_goal&) override
+    {
+        return {};
+    }
+    harbour::dynamics::command command_at(const hp::step_info& info,
+        const harbour::dynamics::state&, const harbour::guidance::docking_goal&) override
+    {
+        ++calls;
+        if (throw_next) {
+            throw harbour::common::domain_error("network output is NaN");
+        }
+        return {0.001 * static_cast<double>(info.step), 500.0};
+    }
+};
+
+struct commander_fixture : ::testing::Test {
+    counting_policy policy;
+    hp::commander_side side{hp::commander_settings{}, &policy};
+    hp::actions out;
+
+    void feed(std::initializer_list<hp::state_sample> states)
+    {
+        std::vector<hp::arrived_state> a;
+        for (const auto& s : states) {
+            a.push_back({s, 0.0});
+        }
+        side.on_states(a, out);
+    }
+    std::vector<hp::command_sample> commands() const { return out.all<hp::command_sample>(); }
+    std::vector<hp::run_event> events() const { return out.all<hp::run_event>(); }
+};
+
+} // namespace
+
+TEST_F(commander_fixture, answers_each_state_and_docks_at_the_first_docked_state)
+{
+    side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
+    feed({state_at(1, 0)});
+    ASSERT_EQ(commands().size(), 1u);
+    EXPECT_EQ(commands()[0].step, 0);
+    EXPECT_DOUBLE_EQ(commands()[0].c.rpm, 500.0);
+    // At the berth: rpm 0, rudder 0, DOCKED with that state, nothing answered after it.
+    feed({state_at(1, 1, 75.0, 35.0, 15.0 * deg)});
+    ASSERT_EQ(commands().size(), 2u);
+    EXPECT_DOUBLE_EQ(commands()[1].c.rpm, 0.0);
+    ASSERT_EQ(events().size(), 1u);
+    EXPECT_EQ(events()[0].kind, hp::event_kind::docked);
+    EXPECT_EQ(events()[0].step, 1);
+    EXPECT_EQ(events()[0].origin, "pilot");
+    feed({state_at(1, 2, 75.0, 35.0, 15.0 * deg)});
+    EXPECT_EQ(commands().size(), 2u);
+    EXPECT_EQ(policy.calls, 1);
+}
+
+TEST_F(commander_fixture, a_state_sent_again_gets_the_same_answer_without_asking_twice)
+{
+    side.on_goal(hp::goal_sample{"boat1", 1, {}}, out);
+    feed({state_at(1, 0)});
+    feed({state_at(1, 1)});
+    feed({state_at(1, 1)}); // the plant re-sent it
+    feed({state_at(1, 0)}); // an old one, out of order
+    ASSERT_EQ(commands().size(), 3u);
+    EXPECT_EQ(commands()[2].step, 1);
+    EXPECT_DOUBLE_EQ(commands()[2].c.rudder_rad, commands()[1].c.rudder_rad);
+    EXPECT_EQ(policy.calls, 2);
+    EXPECT_EQ(side.counters().states_repeated, 1u);
+    EXPECT_EQ(side.counters().states_ignored, 1u);
+}
+
+TEST_F(commander_fixture, a_state_before_its_goal_waits_and_other_commanders_runs_are_left)
+{
+    feed({state_at(1, 0)});
+    EXPECT_TRUE(commands().empty());
+    side.on_goal(hp::goal_sample{"boat1", 1, {}}, out);
+    ASSERT_EQ(commands().size(), 1u);
+    auto rc = start_of(2);
+    rc.commander = "controller";
+    side.on_control(rc, out);
+    feed({state_at(2, 0)});
+    EXPECT_EQ(commands().size(), 1u);
+}
+
+TEST_F(commander_fixture, policy_failure_and_bad_inputs_fault_with_rpm_0)
+{
+    side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
+    policy.throw_next = true;
+    feed({state_at(1, 0)});
+    ASSERT_EQ(commands().size(), 1u);
+    EXPECT_DOUBLE_EQ(commands()[0].c.rpm, 0.0);
+    ASSERT_EQ(events().size(), 1u);
+    EXPECT_EQ(events()[0].kind, hp::event_kind::fault);
+    EXPECT_EQ(events()[0].reason, "network output is NaN");
+    policy.throw_next = false;
+    feed({state_at(2, 0, std::nan(""))});
+    ASSERT_EQ(events().size(), 2u);
+    EXPECT_NE(events()[1].reason.find("non-finite ShipState"), std::string::npos);
+}
+
+TEST_F(commander_fixture, of_a_batch_only_the_newest_state_per_vessel_is_answered)
+{
+    side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
+    side.on_goal(hp::goal_sample{"boat2", 0, {}}, out);
+    feed({state_at(1, 0), state_at(1, 1), state_at(7, 0, 0, 0, 0, "boat2"), state_at(1, 2)});
+    ASSERT_EQ(commands().size(), 2u);
+    EXPECT_EQ(commands()[0].step, 2);
+    EXPECT_EQ(commands()[0].vessel, "boat1");
+    EXPECT_EQ(commands()[1].vessel, "boat2");
+    EXPECT_EQ(side.counters().states_skipped, 2u);
+}
+
+TEST(wave_side, answers_in_waves_only_removes_its_own_displacement_and_repeats)
+{
+    hp::wave_side side(hp::wave_settings{});
+    hp::actions out;
+    side.on_control(start_of(1), out);
+    side.on_state(state_at(1, 0), out);
+    EXPECT_TRUE(out.all<hp::wave_sample>().empty()) << "calm runs get no wave forces";
+    // A state that overtakes its START waits for it.
+    side.on_state(state_at(2, 0), out);
+    EXPECT_TRUE(out.all<hp::wave_sample>().empty());
+    side.on_control(start_of(2, 0.0, hp::step_mode::lockstep, hp::sea_condition::waves), out);
+    auto forces = out.all<hp::wave_sample>();
+    ASSERT_EQ(forces.size(), 1u);
+    EXPECT_EQ(forces[0].step, 0);
+    EXPECT_NE(forces[0].mean.x_n, 0.0);
+    // State 1 carries eta of force 0; the same pose minus it must give the force at the origin.
+    side.on_state(state_at(2, 1, forces[0].eta_surge_m, forces[0].eta_sway_m), out);
+    side.on_state(state_at(2, 1, forces[0].eta_surge_m, forces[0].eta_sway_m), out);
+    forces = out.all<hp::wave_sample>();
+    ASSERT_EQ(forces.size(), 3u);
+    EXPECT_EQ(side.counters().states_repeated, 1u);
+    EXPECT_DOUBLE_EQ(forces[2].mean.x_n, forces[1].mean.x_n);
+    // Bad parameters: FAULT naming them.
+    auto bad = start_of(3, 0.0, hp::step_mode::lockstep, hp::sea_condition::waves);
+    bad.waves.amplitude_m = -1.0;
+    side.on_control(bad, out);
+    const auto events = out.all<hp::run_event>();
+    ASSERT_EQ(events.size(), 1u);
+    EXPECT_EQ(events[0].kind, hp::event_kind::fault);
+    EXPECT_NE(events[0].reason.find("bad wave parameters"), std::string::npos);
+}
+
+TEST(freshness_guard, tells_each_change_once)
+{
+    sim_clock clock;
+    hp::freshness_guard g(hp::seconds(0.5));
+    EXPECT_FALSE(g.check(clock.now));
+    EXPECT_EQ(g.last_change(), hp::freshness_guard::change::none);
+    g.on_sample(clock.now);
+    EXPECT_TRUE(g.check(clock.now));
+    EXPECT_EQ(g.last_change(), hp::freshness_guard::change::became_fresh);
+    clock.advance(0.4);
+    EXPECT_TRUE(g.check(clock.now));
+    EXPECT_EQ(g.last_change(), hp::freshness_guard::change::none);
+    clock.advance(0.2);
+    EXPECT_FALSE(g.check(clock.now));
+    EXPECT_EQ(g.last_change(), hp::freshness_guard::change::became_stale);
+    g.on_sample(clock.now);
+    g.on_source_lost();
+    EXPECT_FALSE(g.check(clock.now)) << "a lost source is stale at once";
+    EXPECT_TRUE(g.check_age(hp::seconds(0.3)));
+    EXPECT_FALSE(g.check_age(hp::seconds(0.7)));
+}
+
+TEST(peer_table, a_link_needs_both_sides_and_the_check_says_what_is_missing)
+{
+    world w;
+    hp::run_needs needs;
+    needs.vessel = "boat1";
+    needs.commander = "pilot";
+    auto r = w.table.check_plant_run(needs);
+    EXPECT_FALSE(r.ready);
+    EXPECT_EQ(r.missing, "commander 'pilot' for vessel 'boat1' (none announced)");
+    w.link_all();
+    r = w.table.check_plant_run(needs);
+    EXPECT_TRUE(r.ready) << r.missing;
+    ASSERT_EQ(r.answerers.size(), 1u);
+    EXPECT_EQ(r.answerers[0], w.pilot);
+    // The logger's ShipCommand reader has not matched the pilot's writer on the pilot's side.
+    auto p = w.announce(w.pilot, hp::role::commander, "pilot");
+    p.matches = {{w.plant, hp::endpoint::state_reader | hp::endpoint::command_writer}};
+    w.table.announce(p);
+    needs.wait_for = {hp::role::logger};
+    r = w.table.check_plant_run(needs);
+    EXPECT_FALSE(r.ready);
+    EXPECT_EQ(r.missing,
+        "logger 'logger' (its ShipCommand reader and 'pilot' not matched both ways yet)");
+    // A commander serving another vessel only does not count.
+    p.vessel = "boat9";
+    p.matches.push_back({w.logger, hp::endpoint::command_writer});
+    w.table.announce(p);
+    r = w.table.check_plant_run(needs);
+    EXPECT_FALSE(r.ready);
+    p.vessel.clear();
+    w.table.announce(p);
+    EXPECT_TRUE(w.table.check_plant_run(needs).ready);
+    needs.min_state_readers = 4;
+    r = w.table.check_plant_run(needs);
+    EXPECT_FALSE(r.ready);
+    EXPECT_EQ(r.missing, "4 ShipState readers (3 announced and matched both ways)");
+    // Liveness: not alive while announced but silent; gone when no endpoint matches it.
+    w.table.set_alive(w.logger, false);
+    EXPECT_EQ(w.table.status(w.logger), hp::liveness::not_alive);
+    w.leave(w.logger);
+    EXPECT_EQ(w.table.status(w.logger), hp::liveness::gone);
+    EXPECT_EQ(w.table.describe(w.logger), "logger 'logger'");
+}
