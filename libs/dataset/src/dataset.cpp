@@ -102,7 +102,8 @@ samples load(const std::string& db_path, const selection& sel, ann::feature_set 
     const auto all_runs = log.runs();
 
     std::vector<std::int64_t> ids;
-    std::map<std::int64_t, run_summary> chosen;
+    std::map<logstore::run_key, run_summary> chosen;
+    std::vector<logstore::run_key> left_out;
     std::set<std::string> conditions, commanders;
     for (const auto& r : all_runs) {
         conditions.insert(r.condition);
@@ -116,41 +117,59 @@ samples load(const std::string& db_path, const selection& sel, ann::feature_set 
         if (sel.only_docked && r.outcome.value_or("") != logstore::outcome_docked) {
             continue;
         }
+        if (sel.only_complete && r.complete == false) {
+            left_out.push_back(r.key());
+            continue;
+        }
         run_summary s;
+        s.vessel_id = r.vessel_id;
         s.run_id = r.run_id;
         s.condition = r.condition;
         s.commander = r.commander;
         s.outcome = r.outcome.value_or("");
+        s.complete = r.complete;
         s.psi0_rad = r.psi0;
         if (r.goal_x && r.goal_y && r.goal_psi) {
             s.berth = ann::berth_pose{*r.goal_x, *r.goal_y, *r.goal_psi};
         } else if (features == ann::feature_set::berth) {
-            throw common::input_error(db_path + ": run " + std::to_string(r.run_id)
+            throw common::input_error(db_path + ": run " + logstore::to_string(r.key())
                 + " has no docking goal logged; --features berth needs one");
         }
-        chosen.emplace(r.run_id, s);
-        ids.push_back(r.run_id);
+        chosen.emplace(r.key(), s);
+        // runs() is ordered by run id: a run id shared by vessels comes in a row.
+        if (ids.empty() || ids.back() != r.run_id) {
+            ids.push_back(r.run_id);
+        }
     }
+    samples out;
+    out.left_out_incomplete = left_out;
     const std::string wanted = "condition " + std::string(to_string(sel.condition))
         + (sel.commander.empty() ? "" : ", commander '" + sel.commander + "'")
         + (sel.only_docked ? ", docked only" : "");
+    const std::string left_out_note = left_out.empty()
+        ? std::string()
+        : "; left out " + describe_left_out(out) + ", --allow-incomplete takes them";
     if (ids.empty()) {
         throw common::input_error(db_path + ": no runs match " + wanted + " (the log holds "
             + std::to_string(all_runs.size()) + " runs; conditions: " + join(conditions)
-            + "; commanders: " + join(commanders) + ")");
+            + "; commanders: " + join(commanders) + left_out_note + ")");
     }
 
-    const auto rows = log.dataset(ids);
-    samples out;
+    // The run ids select every vessel's run of that id; the rows of runs not chosen (another
+    // vessel's run of a chosen id) are dropped below.
+    const auto rows = log.dataset(ids, {}, false, sel.only_complete);
     out.features = features;
     out.source = db_path;
     const auto nf = static_cast<Eigen::Index>(ann::feature_quantities(features).size());
     out.x.resize(nf, static_cast<Eigen::Index>(rows.size()));
     out.y.resize(2, static_cast<Eigen::Index>(rows.size()));
-    std::map<std::int64_t, std::size_t> index_of;
+    std::map<logstore::run_key, std::size_t> index_of;
     Eigen::Index n = 0;
+    logstore::run_key key;
     for (const auto& row : rows) {
-        auto it = chosen.find(row.run_id);
+        key.vessel_id = row.vessel_id;
+        key.run_id = row.run_id;
+        auto it = chosen.find(key);
         if (it == chosen.end()) {
             continue;
         }
@@ -160,7 +179,7 @@ samples load(const std::string& db_path, const selection& sel, ann::feature_set 
             ++out.dropped_non_finite;
             continue;
         }
-        auto [pos, inserted] = index_of.try_emplace(row.run_id, out.runs.size());
+        auto [pos, inserted] = index_of.try_emplace(key, out.runs.size());
         if (inserted) {
             out.runs.push_back(it->second);
         }
@@ -175,10 +194,24 @@ samples load(const std::string& db_path, const selection& sel, ann::feature_set 
     out.x.conservativeResize(Eigen::NoChange, n);
     out.y.conservativeResize(Eigen::NoChange, n);
     if (n == 0) {
-        throw common::input_error(db_path + ": the " + std::to_string(ids.size())
+        throw common::input_error(db_path + ": the " + std::to_string(chosen.size())
             + " runs matching " + wanted + " hold no samples (no state with "
-            + "a command of the same step)");
+            + "a command of the same step" + left_out_note + ")");
     }
+    return out;
+}
+
+std::string describe_left_out(const samples& s)
+{
+    const auto n = s.left_out_incomplete.size();
+    std::string out = std::to_string(n) + (n == 1 ? " incomplete run (" : " incomplete runs (");
+    for (std::size_t i = 0; i < n; ++i) {
+        if (i != 0) {
+            out += ", ";
+        }
+        out += logstore::to_string(s.left_out_incomplete[i]);
+    }
+    out += ')';
     return out;
 }
 
@@ -280,15 +313,21 @@ json data_json(const samples& s, const selection& sel)
 {
     json runs = json::array();
     for (const auto& r : s.runs) {
-        runs.push_back(
-            json{{"run_id", r.run_id}, {"condition", r.condition}, {"commander", r.commander},
-                {"outcome", r.outcome}, {"psi0_rad", r.psi0_rad}, {"samples", r.samples}});
+        runs.push_back(json{{"run_id", r.run_id}, {"vessel_id", r.vessel_id},
+            {"condition", r.condition}, {"commander", r.commander}, {"outcome", r.outcome},
+            {"complete", r.complete ? json(*r.complete) : json(nullptr)}, {"psi0_rad", r.psi0_rad},
+            {"samples", r.samples}});
+    }
+    json left_out = json::array();
+    for (const auto& k : s.left_out_incomplete) {
+        left_out.push_back(json{{"vessel_id", k.vessel_id}, {"run_id", k.run_id}});
     }
     return json{{"db", s.source}, {"condition", std::string(to_string(sel.condition))},
         {"commander", sel.commander.empty() ? json(nullptr) : json(sel.commander)},
-        {"only_docked", sel.only_docked}, {"feature_set", std::string(ann::to_string(s.features))},
-        {"samples", s.x.cols()}, {"dropped_non_finite", s.dropped_non_finite},
-        {"runs", std::move(runs)}};
+        {"only_docked", sel.only_docked}, {"only_complete", sel.only_complete},
+        {"feature_set", std::string(ann::to_string(s.features))}, {"samples", s.x.cols()},
+        {"dropped_non_finite", s.dropped_non_finite}, {"runs", std::move(runs)},
+        {"left_out_incomplete", std::move(left_out)}};
 }
 
 json split_json(const samples& s, const split& sp)

@@ -40,17 +40,18 @@ struct temp_log {
 // A run of `steps` states (0..steps) and commands (0..steps−1), straight line from the origin at
 // heading psi0, rudder/rpm a known function of the step so that joins can be checked.
 void write_run(ls::writer& w, std::int64_t id, const std::string& condition,
-    const std::string& commander, double psi0, int steps, const char* outcome)
+    const std::string& commander, double psi0, int steps, const char* outcome,
+    const std::string& vessel = "boat1")
 {
     ls::run_info r;
     r.run_id = id;
-    r.vessel_id = "boat1";
+    r.vessel_id = vessel;
     r.condition = condition;
     r.psi0 = psi0;
     r.commander = commander;
     r.mode = "lockstep";
     w.begin_run(r);
-    w.set_goal(id, "boat1", 75.0, 35.0, 0.2617993877991494, 0.05);
+    w.set_goal(id, vessel, 75.0, 35.0, 0.2617993877991494, 0.05);
     for (int k = 0; k <= steps; ++k) {
         ls::state_row s;
         s.run_id = id;
@@ -60,7 +61,7 @@ void write_run(ls::writer& w, std::int64_t id, const std::string& condition,
         s.y = 0.2 * k;
         s.psi = psi0;
         s.u = 2.0;
-        w.add_state(s);
+        w.add_state(s, vessel);
         if (k < steps) {
             ls::command_row c;
             c.run_id = id;
@@ -69,7 +70,7 @@ void write_run(ls::writer& w, std::int64_t id, const std::string& condition,
             c.rudder = 0.001 * k + 0.1 * static_cast<double>(id);
             c.rpm = 600.0 - k;
             c.source = "PILOT";
-            w.add_command(c);
+            w.add_command(c, vessel);
         }
     }
     ls::event_row e;
@@ -78,7 +79,7 @@ void write_run(ls::writer& w, std::int64_t id, const std::string& condition,
     e.step = steps;
     e.t = 0.1 * steps;
     e.origin = commander;
-    w.add_event(e);
+    w.add_event(e, vessel);
     w.flush();
 }
 
@@ -250,4 +251,89 @@ TEST(dataset_split, by_run_with_one_run_or_no_sample_is_refused)
     }
     o.test_fraction = 1.5;
     EXPECT_THROW(ds::make_split(s, o), input_error);
+}
+
+TEST(dataset_load, runs_of_two_vessels_with_the_same_ids_stay_apart)
+{
+    temp_log log("vessels");
+    {
+        ls::writer w(log.path.string());
+        write_run(w, 1, "calm", "pilot", 0.1, 40, "DOCKED", "boat1");
+        write_run(w, 1, "calm", "pilot", 0.2, 25, "DOCKED", "boat2");
+        write_run(w, 2, "waves", "pilot", 0.3, 10, "DOCKED", "boat2");
+    }
+    ds::selection sel;
+    sel.condition = ds::condition_filter::calm;
+    const auto s = ds::load(log.path.string(), sel, harbour::ann::feature_set::paper);
+    ASSERT_EQ(s.runs.size(), 2u);
+    EXPECT_EQ(s.runs[0].vessel_id, "boat1");
+    EXPECT_EQ(s.runs[0].samples, 40u);
+    EXPECT_EQ(s.runs[1].vessel_id, "boat2");
+    EXPECT_EQ(s.runs[1].run_id, 1);
+    EXPECT_EQ(s.runs[1].samples, 25u);
+    EXPECT_EQ(s.x.cols(), 40 + 25);
+    const auto j = ds::data_json(s, sel);
+    EXPECT_EQ(j["runs"][1]["vessel_id"], "boat2");
+}
+
+TEST(dataset_load, incomplete_runs_are_left_out_unless_allowed)
+{
+    temp_log log("complete");
+    {
+        ls::writer w(log.path.string());
+        // The pilot ends each run at its last state k: its answer to k and the plant's state
+        // k + 1 complete the run.
+        write_run(w, 1, "calm", "pilot", 0.1, 20, "DOCKED");
+        ls::command_row answer;
+        answer.run_id = 1;
+        answer.step = 20;
+        w.add_command(answer, "boat1");
+        ls::state_row last;
+        last.run_id = 1;
+        last.step = 21;
+        w.add_state(last, "boat1");
+        ASSERT_TRUE(w.finish_run("boat1", 1, false).value_or(ls::run_verdict{}).complete);
+        write_run(w, 2, "calm", "pilot", 0.2, 30, "DOCKED"); // decided incomplete
+        ASSERT_FALSE(
+            w.finish_run("boat1", 2, true).value_or(ls::run_verdict{true, "", 0}).complete);
+        write_run(w, 3, "calm", "pilot", 0.3, 10, "DOCKED"); // never decided: taken
+        write_run(w, 4, "waves", "pilot", 0.4, 10, "DOCKED"); // incomplete, not selected
+        ASSERT_TRUE(w.finish_run("boat1", 4, true));
+    }
+    ds::selection sel;
+    sel.condition = ds::condition_filter::calm;
+    const auto s = ds::load(log.path.string(), sel, harbour::ann::feature_set::paper);
+    ASSERT_EQ(s.runs.size(), 2u);
+    EXPECT_EQ(s.runs[0].run_id, 1);
+    EXPECT_EQ(s.runs[0].complete, std::optional<bool>(true));
+    EXPECT_EQ(s.runs[1].run_id, 3);
+    EXPECT_FALSE(s.runs[1].complete.has_value());
+    EXPECT_EQ(s.x.cols(), 21 + 10);
+    ASSERT_EQ(s.left_out_incomplete.size(), 1u);
+    EXPECT_EQ(s.left_out_incomplete[0], (ls::run_key{"boat1", 2}));
+    EXPECT_EQ(ds::describe_left_out(s), "1 incomplete run (boat1/2)");
+    const auto j = ds::data_json(s, sel);
+    EXPECT_EQ(j["only_complete"], true);
+    ASSERT_EQ(j["left_out_incomplete"].size(), 1u);
+    EXPECT_EQ(j["left_out_incomplete"][0]["run_id"], 2);
+    EXPECT_EQ(j["runs"][0]["complete"], true);
+    EXPECT_TRUE(j["runs"][1]["complete"].is_null());
+
+    sel.only_complete = false;
+    const auto all = ds::load(log.path.string(), sel, harbour::ann::feature_set::paper);
+    EXPECT_EQ(all.runs.size(), 3u);
+    EXPECT_TRUE(all.left_out_incomplete.empty());
+    EXPECT_EQ(all.x.cols(), 21 + 30 + 10);
+
+    // When nothing else is left, the refusal says what was left out.
+    sel = {};
+    sel.condition = ds::condition_filter::waves;
+    try {
+        ds::load(log.path.string(), sel, harbour::ann::feature_set::paper);
+        FAIL() << "an incomplete-only selection was accepted";
+    } catch (const input_error& e) {
+        EXPECT_THAT(e.what(), HasSubstr("no runs match condition waves"));
+        EXPECT_THAT(e.what(), HasSubstr("1 incomplete run (boat1/4)"));
+        EXPECT_THAT(e.what(), HasSubstr("--allow-incomplete"));
+    }
 }

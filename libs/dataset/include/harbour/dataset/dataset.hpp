@@ -6,11 +6,13 @@
 
 #include "harbour/ann/features.hpp"
 #include "harbour/ann/fit.hpp"
+#include "harbour/logstore/records.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,32 +27,43 @@ struct selection {
     condition_filter condition = condition_filter::all;
     std::string commander; // empty: any commander
     bool only_docked = false; // keep runs whose outcome is DOCKED
+    // Leave out runs whose log is known to be incomplete (runs.complete = 0: a sample the run
+    // must have is missing). Runs not decided (complete NULL: old logs, a logger that never
+    // decided) are taken.
+    bool only_complete = true;
 };
 
 struct run_summary {
+    std::string vessel_id;
     std::int64_t run_id = 0;
     std::string condition;
     std::string commander;
     std::string outcome; // "" while running / never ended
+    std::optional<bool> complete; // runs.complete: empty when not decided
     double psi0_rad = 0;
     ann::berth_pose berth;
     std::size_t samples = 0;
 };
 
-// One column per sample (states ⋈ commands on run_id, step); targets are rudder (rad), rpm.
+// One column per sample (states ⋈ commands on vessel_id, run_id, step); targets are rudder
+// (rad), rpm.
 struct samples {
     ann::feature_set features = ann::feature_set::paper;
     Eigen::MatrixXd x; // (features × n)
     Eigen::MatrixXd y; // (2 × n)
     std::vector<std::size_t> run_index; // per sample: index into runs
     std::vector<std::int64_t> step; // per sample
-    std::vector<run_summary> runs; // runs that gave at least one sample, by run_id
+    std::vector<run_summary> runs; // runs that gave at least one sample, by run_id and vessel
     std::size_t dropped_non_finite = 0; // rows skipped because a value was NaN/inf
+    // Runs the selection matched but left out because their log is incomplete (only_complete),
+    // by run_id and vessel: for the trainer to say so.
+    std::vector<logstore::run_key> left_out_incomplete;
     std::string source; // the database path
 };
 
 // Reads the log through libs/logstore. Throws common::input_error if the file is not a harbour
-// log, or if the selection leaves no sample (the message lists what the log does hold).
+// log, or if the selection leaves no sample (the message lists what the log does hold, and the
+// incomplete runs it left out).
 samples load(const std::string& db_path, const selection& sel, ann::feature_set features);
 
 enum class split_kind { random, by_run };
@@ -81,8 +94,11 @@ split make_split(const samples& s, const split_options& o);
 // The split as matrices for ann::prepare.
 ann::split_data gather(const samples& s, const split& sp);
 
-// Provenance records for the model file: data {db, condition, commander, runs, samples, …}
-// and split {kind, fractions, seed, sizes, run ids}.
+// "2 incomplete runs (boat1/6, boat1/7)": the runs load() left out, for messages.
+std::string describe_left_out(const samples& s);
+
+// Provenance records for the model file: data {db, condition, commander, runs, samples, …,
+// only_complete, left_out_incomplete} and split {kind, fractions, seed, sizes, run ids}.
 nlohmann::json data_json(const samples& s, const selection& sel);
 nlohmann::json split_json(const samples& s, const split& sp);
 
