@@ -1,7 +1,9 @@
 // launch: children print through the prefix sink, get their environment, are stopped with
-// SIGTERM then SIGKILL, and are reaped on every path out of a scope, exceptions included.
+// SIGTERM then SIGKILL, and are reaped on every path out of a scope, exceptions included; waits
+// on children (wait_for, wait_any, on_exit) are woken by the kernel, not by naps.
 
 #include "harbour/common/error.hpp"
+#include "harbour/common/signals.hpp"
 #include "harbour/launch/launch_file.hpp"
 #include "harbour/launch/process.hpp"
 
@@ -10,14 +12,19 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <mutex>
 #include <sched.h>
 #include <stdexcept>
 #include <string>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -219,6 +226,204 @@ TEST(process, a_grandchild_holding_the_pipe_does_not_hang_the_destructor)
         p.wait();
     }
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+}
+
+TEST(process, a_missing_or_unexecutable_binary_fails_at_start_by_name_or_path)
+{
+    const auto dir
+        = std::filesystem::temp_directory_path() / ("harbour-launch-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const auto plain = dir / "harbour-not-executable";
+    std::ofstream(plain) << "#!/bin/sh\necho hi\n";
+    const char* old_path = std::getenv("PATH");
+    const std::string saved = old_path ? old_path : "";
+    ::setenv("PATH", (dir.string() + ":" + saved).c_str(), 1);
+    auto what_of = [](const std::string& executable) {
+        try {
+            hl::process p({"ghost", executable, {}, {}}, nullptr);
+        } catch (const hl::launch_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("started");
+    };
+    const auto bare_missing = what_of("harbour-ghost-that-is-nowhere");
+    const auto bare_plain = what_of("harbour-not-executable");
+    const auto path_plain = what_of(plain.string());
+    ::setenv("PATH", saved.c_str(), 1);
+    std::filesystem::remove_all(dir);
+    EXPECT_NE(bare_missing.find("No such file"), std::string::npos) << bare_missing;
+    EXPECT_NE(bare_plain.find("Permission denied"), std::string::npos) << bare_plain;
+    EXPECT_NE(path_plain.find("Permission denied"), std::string::npos) << path_plain;
+}
+
+TEST(process, bare_names_are_found_in_path_and_scripts_without_hashbang_run_in_sh)
+{
+    captured c;
+    {
+        hl::process p({"bare", "sh", {"-c", "echo found"}, {}}, c.sink());
+        EXPECT_TRUE(p.wait().success());
+    }
+    const auto script = std::filesystem::temp_directory_path()
+        / ("harbour-launch-script-" + std::to_string(::getpid()));
+    std::ofstream(script) << "echo \"no hashbang $1\"\n";
+    std::filesystem::permissions(script, std::filesystem::perms::owner_all);
+    {
+        hl::process p({"script", script.string(), {"arg"}, {}}, c.sink());
+        EXPECT_TRUE(p.wait().success());
+    }
+    std::filesystem::remove(script);
+    ASSERT_EQ(c.lines.size(), 2u);
+    EXPECT_EQ(c.lines[0], "bare|out|found");
+    EXPECT_EQ(c.lines[1], "script|out|no hashbang arg");
+}
+
+TEST(process, wait_for_returns_when_the_child_exits_and_times_out_otherwise)
+{
+    hl::process quick(sh("quick", "sleep 0.1; exit 6"), nullptr);
+    auto t0 = std::chrono::steady_clock::now();
+    const auto st = quick.wait_for(10s);
+    ASSERT_TRUE(st.has_value());
+    EXPECT_EQ(st->code, 6);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+
+    hl::process sleeper(sh("sleeper", "exec sleep 30"), nullptr);
+    t0 = std::chrono::steady_clock::now();
+    EXPECT_FALSE(sleeper.wait_for(150ms).has_value());
+    const auto took = std::chrono::steady_clock::now() - t0;
+    EXPECT_GE(took, 150ms);
+    EXPECT_LT(took, 1s);
+}
+
+TEST(process, two_threads_waiting_on_one_child_both_get_its_status)
+{
+    hl::process p(sh("shared", "sleep 0.2; exit 9"), nullptr);
+    hl::exit_info other;
+    std::thread t([&] { other = p.wait(); });
+    const auto mine = p.wait();
+    t.join();
+    EXPECT_EQ(mine.code, 9);
+    EXPECT_EQ(other.code, 9);
+}
+
+TEST(process_group, wait_any_returns_the_child_that_exits_first_with_its_status)
+{
+    hl::process_group g;
+    g.start(sh("steady", "exec sleep 30"), nullptr);
+    g.start(sh("late", "sleep 0.8; exit 5"), nullptr);
+    g.start(sh("early", "sleep 0.2; exit 4"), nullptr);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto* first = g.wait_any(10s);
+    ASSERT_NE(first, nullptr);
+    EXPECT_EQ(first->name(), "early");
+    EXPECT_EQ(first->exit_status()->code, 4);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 800ms);
+    // Each child once: the next call waits for the next one.
+    auto* second = g.wait_any(10s);
+    ASSERT_NE(second, nullptr);
+    EXPECT_EQ(second->name(), "late");
+    EXPECT_EQ(second->exit_status()->code, 5);
+    EXPECT_TRUE(g.children()[0]->running());
+}
+
+TEST(process_group, wait_any_times_out_and_returns_at_once_when_nothing_is_left)
+{
+    hl::process_group g;
+    g.start(sh("a", "exec sleep 30"), nullptr);
+    g.start(sh("b", "exec sleep 30"), nullptr);
+    auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(g.wait_any(200ms), nullptr);
+    const auto took = std::chrono::steady_clock::now() - t0;
+    EXPECT_GE(took, 200ms);
+    EXPECT_LT(took, 1s);
+    EXPECT_EQ(g.wait_any(0ns), nullptr); // a non-blocking look
+    g.stop_all();
+    // Reaped by stop_all, still each returned once by wait_any.
+    EXPECT_NE(g.wait_any(0ns), nullptr);
+    EXPECT_NE(g.wait_any(0ns), nullptr);
+    t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(g.wait_any(10s), nullptr);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+}
+
+TEST(process_group, wait_any_is_woken_by_wake_fd)
+{
+    hl::process_group g;
+    g.start(sh("a", "exec sleep 30"), nullptr);
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    std::thread t([&] {
+        std::this_thread::sleep_for(100ms);
+        const char b = 1;
+        [[maybe_unused]] ssize_t w = ::write(fds[1], &b, 1);
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(g.wait_any(std::chrono::nanoseconds::max(), fds[0]), nullptr);
+    const auto took = std::chrono::steady_clock::now() - t0;
+    t.join();
+    EXPECT_GE(took, 90ms);
+    EXPECT_LT(took, 5s);
+    EXPECT_TRUE(g.children()[0]->running());
+    ::close(fds[0]);
+    ::close(fds[1]);
+}
+
+TEST(process_group, a_shutdown_signal_wakes_wait_any)
+{
+    harbour::common::shutdown_signals signals;
+    hl::process_group g;
+    g.start(sh("a", "exec sleep 30"), nullptr);
+    std::thread t([] {
+        std::this_thread::sleep_for(100ms);
+        std::raise(SIGTERM);
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(g.wait_any(30s, signals.wake_fd()), nullptr);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+    t.join();
+    EXPECT_EQ(harbour::common::shutdown_signals::signal_number(), SIGTERM);
+}
+
+TEST(process_group, on_exit_fires_once_per_child_with_its_status)
+{
+    std::mutex m;
+    std::condition_variable cv;
+    std::multimap<std::string, hl::exit_info> seen;
+    captured c;
+    {
+        hl::process_group g;
+        g.start(sh("zero", "echo last words; exit 0"), c.sink());
+        g.start(sh("three", "sleep 0.1; exit 3"), nullptr);
+        g.start(sh("stubborn", "exec sleep 30"), nullptr);
+        g.on_exit([&](const std::string& name, const hl::exit_info& st) {
+            std::lock_guard lock(m);
+            if (name == "zero") {
+                // Its output is all delivered before the exit is reported.
+                std::lock_guard out(c.m);
+                EXPECT_EQ(c.lines, std::vector<std::string>{"zero|out|last words"});
+            }
+            seen.emplace(name, st);
+            cv.notify_all();
+        });
+        g.start(sh("after", "sleep 0.2; exit 7"), nullptr); // started after the watcher
+        // The owner reaps one itself meanwhile: still reported once.
+        EXPECT_EQ(g.children()[1]->wait().code, 3);
+        {
+            std::unique_lock lock(m);
+            ASSERT_TRUE(cv.wait_for(lock, 10s, [&] { return seen.size() == 3; }));
+        }
+        g.stop_all();
+        std::unique_lock lock(m);
+        ASSERT_TRUE(cv.wait_for(lock, 10s, [&] { return seen.size() == 4; }));
+        EXPECT_THROW(g.on_exit([](const std::string&, const hl::exit_info&) {}), std::logic_error);
+    }
+    ASSERT_EQ(seen.size(), 4u);
+    for (const char* name : {"zero", "three", "stubborn", "after"}) {
+        EXPECT_EQ(seen.count(name), 1u) << name;
+    }
+    EXPECT_TRUE(seen.find("zero")->second.success());
+    EXPECT_EQ(seen.find("three")->second.code, 3);
+    EXPECT_EQ(seen.find("after")->second.code, 7);
+    EXPECT_EQ(seen.find("stubborn")->second.signal, SIGTERM);
 }
 
 TEST(process, resolve_prefers_siblings_then_path)
