@@ -1,5 +1,6 @@
-// `harbour export --db FILE --run ID --csv OUT`: one run of a log database as CSV, one row per
-// step (docs/logging.md). Fixed printf formats: identical runs give byte-identical files.
+// `harbour export --db FILE --run ID [--vessel V] --csv OUT`: one run of a log database as CSV,
+// one row per step (docs/logging.md). Fixed printf formats: identical runs give byte-identical
+// files. --vessel is needed only when several vessels have a run ID.
 
 #include "cli_flags.hpp"
 #include "command.hpp"
@@ -14,6 +15,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 namespace {
 
@@ -61,8 +63,10 @@ int run_export(int argc, char** argv)
 {
     cxxopts::Options opts(argv[0], "Export one run of a harbour log database as CSV.");
     opts.add_options()("db", "log database (SQLite file written by harbour-logger)",
-        cxxopts::value<std::string>())("run", "run_id to export (see harbour runs)",
-        cxxopts::value<long long>())("csv", "output CSV file ('-' for standard output)",
+        cxxopts::value<std::string>())(
+        "run", "run_id to export (see harbour runs)", cxxopts::value<long long>())("vessel",
+        "vessel of the run (needed only when several vessels have a run of that id)",
+        cxxopts::value<std::string>())("csv", "output CSV file ('-' for standard output)",
         cxxopts::value<std::string>())("h,help", "this help");
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Columns: t (s), x, y (m, north/east), psi_deg, u, v (m/s), r_deg_s, "
@@ -83,13 +87,42 @@ int run_export(int argc, char** argv)
     const auto csv_path = args["csv"].as<std::string>();
 
     const harbour::logstore::reader log(db_path);
-    const auto run = log.run(run_id);
-    if (!run) {
-        throw harbour::common::input_error("--run: no run " + std::to_string(run_id) + " in "
-            + db_path + " (see harbour runs --db " + db_path + ")");
+    std::optional<harbour::logstore::run_info> run;
+    if (args.count("vessel")) {
+        const auto vessel = args["vessel"].as<std::string>();
+        run = log.run(vessel, run_id);
+        if (!run) {
+            const auto vessels = log.vessels_of(run_id);
+            std::string msg = "--vessel: no run " + std::to_string(run_id) + " of vessel '" + vessel
+                + "' in " + db_path;
+            if (vessels.empty()) {
+                msg += " (see harbour runs --db " + db_path + ")";
+            } else {
+                msg += " (run ";
+                msg += std::to_string(run_id);
+                msg += vessels.size() == 1 ? " exists for vessel " : " exists for vessels ";
+                for (std::size_t i = 0; i < vessels.size(); ++i) {
+                    // Two appends, not ", " + v: GCC 12 warns falsely (-Wrestrict) on the latter.
+                    if (i != 0) {
+                        msg += ", ";
+                    }
+                    msg += vessels[i];
+                }
+                msg += ')';
+            }
+            throw harbour::common::input_error(msg);
+        }
+    } else {
+        // Throws logstore::ambiguous_run (one line naming the vessels, exit 2) when several
+        // vessels have a run of this id.
+        run = log.run(run_id);
+        if (!run) {
+            throw harbour::common::input_error("--run: no run " + std::to_string(run_id) + " in "
+                + db_path + " (see harbour runs --db " + db_path + ")");
+        }
     }
-    const auto steps = log.steps(run_id);
-    const bool waves = log.has_waves(run_id);
+    const auto steps = log.steps(run->vessel_id, run_id);
+    const bool waves = log.has_waves(run->vessel_id, run_id);
 
     std::unique_ptr<std::FILE, file_closer> owned;
     std::FILE* out = stdout;

@@ -47,6 +47,11 @@ nlohmann::ordered_json run_to_json(const harbour::logstore::run_info& r)
     j["reason"] = r.reason ? nlohmann::ordered_json(*r.reason) : nlohmann::ordered_json(nullptr);
     j["origin"] = r.origin ? nlohmann::ordered_json(*r.origin) : nlohmann::ordered_json(nullptr);
     j["gaps"] = r.gaps;
+    // Decided by the logger once the run ended (docs/logging.md); null while not decided.
+    j["complete"]
+        = r.complete ? nlohmann::ordered_json(*r.complete) : nlohmann::ordered_json(nullptr);
+    j["complete_detail"] = r.complete_detail ? nlohmann::ordered_json(*r.complete_detail)
+                                             : nlohmann::ordered_json(nullptr);
     return j;
 }
 
@@ -62,14 +67,16 @@ std::string fixed_or_dash(const std::optional<double>& v)
 
 void print_table(const std::vector<harbour::logstore::run_info>& runs)
 {
-    std::printf("%6s  %-8s %-6s %8s %8s %9s  %-10s %-8s %8s %7s %5s\n", "run", "vessel", "cond",
-        "x0_m", "y0_m", "psi0_deg", "commander", "outcome", "time_s", "steps", "gaps");
+    std::printf("%6s  %-8s %-6s %8s %8s %9s  %-10s %-8s %8s %7s %5s %8s\n", "run", "vessel", "cond",
+        "x0_m", "y0_m", "psi0_deg", "commander", "outcome", "time_s", "steps", "gaps", "complete");
     for (const auto& r : runs) {
         const std::string steps = r.steps ? std::to_string(*r.steps) : "-";
-        std::printf("%6lld  %-8s %-6s %8.2f %8.2f %9.2f  %-10s %-8s %8s %7s %5lld\n",
+        const char* complete = !r.complete ? "-" : *r.complete ? "yes" : "no";
+        std::printf("%6lld  %-8s %-6s %8.2f %8.2f %9.2f  %-10s %-8s %8s %7s %5lld %8s\n",
             static_cast<long long>(r.run_id), r.vessel_id.c_str(), r.condition.c_str(), r.x0, r.y0,
             r.psi0 * deg_per_rad, r.commander.c_str(), r.outcome.value_or("-").c_str(),
-            fixed_or_dash(r.time_s).c_str(), steps.c_str(), static_cast<long long>(r.gaps));
+            fixed_or_dash(r.time_s).c_str(), steps.c_str(), static_cast<long long>(r.gaps),
+            complete);
     }
 }
 
@@ -84,7 +91,9 @@ int run_runs(int argc, char** argv)
         "{x, y (m), psi_deg, u, v (m/s), r_deg_s}, goal, commander, "
         "mode, seed, dt (s), substeps, outcome (DOCKED | TIMEOUT | "
         "ABORTED | FAULT | STOPPED | null while running), time_s, "
-        "steps, reason, origin, gaps.\n");
+        "steps, reason, origin, gaps, complete (true: every sample the run "
+        "must have is logged, false: something is missing, null: not decided), "
+        "complete_detail (what is missing).\n");
     if (!parsed) {
         return harbour::common::exit_ok;
     }
