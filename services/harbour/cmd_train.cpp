@@ -3,7 +3,8 @@
 //
 //   harbour train --db LOG --condition calm --out model.json [--grid paper] [--report DIR] ...
 //
-// Data: states ⋈ commands of the selected runs (libs/dataset), features by recipe, split random
+// Data: states ⋈ commands of the selected runs (libs/dataset; runs whose log is known to be
+// incomplete are left out unless --allow-incomplete), features by recipe, split random
 // (over samples) or by-run (whole runs held out), with a validation part taken from the training
 // side. Scalers are fitted on the training part. A grid selects by validation error and records
 // the paper's choice (lowest training error) beside it.
@@ -87,6 +88,8 @@ train_config parse_options(int argc, char** argv)
         ("commander", "only runs steered by this commander (e.g. pilot; default: any)",
          cxxopts::value<std::string>()->default_value(""))
         ("docked-only", "only runs whose outcome is DOCKED")
+        ("allow-incomplete", "also runs whose log is known to be incomplete (harbour runs: "
+         "complete no); by default they are left out")
         ("features", "input recipe: paper (x, y, ψ), kinematic (+ u, v, r) or berth (pose in the "
          "berth frame + u, v, r)", cxxopts::value<std::string>()->default_value("paper"))
         ("split", "random (over samples, the paper's) or by-run (whole runs held out)",
@@ -160,6 +163,7 @@ train_config parse_options(int argc, char** argv)
     c.selection.condition = ds::condition_from_string(flag_value(args, "condition"));
     c.selection.commander = flag_value(args, "commander");
     c.selection.only_docked = args.count("docked-only") > 0;
+    c.selection.only_complete = args.count("allow-incomplete") == 0;
     c.features = ann::feature_set_from_string(flag_value(args, "features"));
     c.split.kind = ds::split_from_string(flag_value(args, "split"));
     c.split.test_fraction = hc::parse_number(flag_value(args, "test-fraction"), "--test-fraction");
@@ -572,6 +576,12 @@ int run_train(int argc, char** argv)
     const auto t0 = std::chrono::steady_clock::now();
 
     const ds::samples s = ds::load(c.db, c.selection, c.features);
+    if (!s.left_out_incomplete.empty()) {
+        // A run with a missing sample would teach the network from a hole; say which were
+        // skipped so that nobody wonders why the run count is short.
+        std::fprintf(stderr, "harbour train: leaving out %s; --allow-incomplete takes them\n",
+            ds::describe_left_out(s).c_str());
+    }
     const ds::split sp = ds::make_split(s, c.split);
     if (!c.export_csv.empty()) {
         ds::write_csv(c.export_csv, s, sp);

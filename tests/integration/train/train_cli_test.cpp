@@ -48,11 +48,11 @@ void write_log(const fs::path& db, int runs, int steps)
         double x = 0, y = 0, psi = r.psi0;
         for (int k = 0; k <= steps; ++k) {
             ls::state_row s{id, k, 0.1 * k, x, y, psi, 2.0, 0.0, 0.0};
-            w.add_state(s);
+            w.add_state(s, "boat1");
             const double rudder = 0.3 * std::tanh(0.02 * (y - 0.4 * x) - 0.5 * psi);
             const double rpm = 250.0 + 350.0 * std::exp(-0.0004 * (x * x + y * y));
             if (k < steps) {
-                w.add_command(ls::command_row{id, k, 0.1 * k, rudder, rpm, "PILOT"});
+                w.add_command(ls::command_row{id, k, 0.1 * k, rudder, rpm, "PILOT"}, "boat1");
             }
             x += 0.2 * std::cos(psi);
             y += 0.2 * std::sin(psi);
@@ -63,7 +63,7 @@ void write_log(const fs::path& db, int runs, int steps)
         e.kind = "DOCKED";
         e.step = steps;
         e.origin = "pilot";
-        w.add_event(e);
+        w.add_event(e, "boat1");
     }
     w.flush();
 }
@@ -194,6 +194,62 @@ TEST_F(TrainCli, the_paper_grid_selects_by_validation_and_does_not_depend_on_job
     EXPECT_EQ(m.metrics.at("selected_by"), "validation_mse");
     EXPECT_TRUE(fs::exists(path("rep1") / "paper_choice_model.json"));
     EXPECT_TRUE(m.metrics.at("grid").contains("paper_choice_by_training"));
+}
+
+TEST_F(TrainCli, incomplete_runs_are_left_out_unless_allowed)
+{
+    write_log(path("log.db"), 5, 60);
+    {
+        // The pilot ended each run at state 60: its answer to state 60 and the plant's state 61
+        // complete runs 1, 2 and 5; runs 3 and 4 never got them and are found incomplete. A
+        // run not decided (there is none here) would be taken.
+        ls::writer w(path("log.db").string());
+        for (int id : {1, 2, 5}) {
+            w.add_command(ls::command_row{id, 60, 6.0, 0.0, 0.0, "PILOT"}, "boat1");
+            w.add_state(ls::state_row{id, 61, 6.1, 0, 0, 0, 0, 0, 0}, "boat1");
+            ASSERT_TRUE(w.finish_run("boat1", id, false).value_or(ls::run_verdict{}).complete);
+        }
+        for (int id : {3, 4}) {
+            ASSERT_FALSE(
+                w.finish_run("boat1", id, true).value_or(ls::run_verdict{true, "", 0}).complete);
+        }
+    }
+    const std::vector<std::string> base{"train", "--db", path("log.db").string(), "--condition",
+        "calm", "--epochs", "20", "--layers", "1", "--width", "4", "--quiet"};
+    auto with = [&](std::vector<std::string> extra) {
+        auto args = base;
+        args.insert(args.end(), extra.begin(), extra.end());
+        return args;
+    };
+
+    const auto r = run(with({"--out", path("m.json").string()}));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(lines(r.err),
+        (std::vector<std::string>{"harbour train: leaving out 2 incomplete runs (boat1/3, "
+                                  "boat1/4); --allow-incomplete takes them"}));
+    EXPECT_THAT(r.out, HasSubstr("3 runs, 183 samples")); // 61 state-command pairs each
+    const auto m = harbour::ann::load_model(path("m.json").string());
+    const auto& data = m.provenance.at("data");
+    EXPECT_EQ(data.at("only_complete"), true);
+    ASSERT_EQ(data.at("runs").size(), 3u);
+    EXPECT_EQ(data.at("runs")[2].at("run_id"), 5);
+    EXPECT_EQ(data.at("runs")[2].at("complete"), true);
+    ASSERT_EQ(data.at("left_out_incomplete").size(), 2u);
+    EXPECT_EQ(data.at("left_out_incomplete")[0].at("run_id"), 3);
+    EXPECT_EQ(data.at("left_out_incomplete")[1].at("vessel_id"), "boat1");
+
+    const auto all = run(with({"--allow-incomplete", "--out", path("all.json").string()}));
+    ASSERT_EQ(all.status, 0) << all.err;
+    EXPECT_EQ(all.err, "");
+    EXPECT_THAT(all.out, HasSubstr("5 runs, 303 samples"));
+    const auto ma = harbour::ann::load_model(path("all.json").string());
+    EXPECT_EQ(ma.provenance.at("data").at("only_complete"), false);
+    EXPECT_EQ(ma.provenance.at("data").at("runs").size(), 5u);
+
+    // --docked-only still selects as before, next to the completeness filter.
+    const auto docked = run(with({"--docked-only", "--out", path("docked.json").string()}));
+    ASSERT_EQ(docked.status, 0) << docked.err;
+    EXPECT_THAT(docked.out, HasSubstr("3 runs, 183 samples"));
 }
 
 TEST_F(TrainCli, bad_input_is_one_line_and_exit_2)
