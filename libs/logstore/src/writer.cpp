@@ -296,7 +296,8 @@ void writer::begin_run(const run_info& run)
         .bind(16, std::string_view(key.vessel_id))
         .bind(17, key.run_id);
     q.run();
-    // Not loaded yet: the first load reads the row, which now holds it.
+    // finish_run's rule depends on it (wave forces for a waves run); a later load_row reads the
+    // same value back from the row.
     t.condition = run.condition;
     if (run.goal_x && run.goal_y && run.goal_psi && run.tolerance) {
         update_goal_.bind(1, *run.goal_x)
