@@ -5,50 +5,17 @@
 #include "cli_flags.hpp"
 #include "command.hpp"
 #include "harbour/common/error.hpp"
+#include "harbour/common/signals.hpp"
 #include "harbour/launch/launch_file.hpp"
 #include "harbour/launch/process.hpp"
 
 #include <cxxopts.hpp>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <thread>
 
 namespace {
-
-std::atomic<int> stop_signal{0};
-
-extern "C" void on_stop_signal(int sig)
-{
-    stop_signal.store(sig);
-}
-
-// Installs the handlers for the lifetime of the command and restores the old ones after.
-class stop_signals {
-public:
-    stop_signals()
-    {
-        struct sigaction sa { };
-        sa.sa_handler = on_stop_signal;
-        sigemptyset(&sa.sa_mask);
-        ::sigaction(SIGINT, &sa, &old_int_);
-        ::sigaction(SIGTERM, &sa, &old_term_);
-    }
-    ~stop_signals()
-    {
-        ::sigaction(SIGINT, &old_int_, nullptr);
-        ::sigaction(SIGTERM, &old_term_, nullptr);
-    }
-    stop_signals(const stop_signals&) = delete;
-    stop_signals& operator=(const stop_signals&) = delete;
-
-private:
-    struct sigaction old_int_ { };
-    struct sigaction old_term_ { };
-};
 
 std::string command_line(const harbour::launch::process_spec& p)
 {
@@ -112,26 +79,25 @@ int run_up(int argc, char** argv)
         return harbour::common::exit_ok;
     }
 
-    stop_signals signals;
+    harbour::common::shutdown_signals signals;
     harbour::launch::process_group group;
     for (const auto& p : file.processes) {
         auto& child = group.start(p);
         std::fprintf(stderr, "[up] started %s (pid %d)\n", p.name.c_str(), child.pid());
     }
     int status = harbour::common::exit_ok;
-    while (stop_signal.load() == 0) {
-        if (auto* dead = group.first_exited()) {
-            const auto st = *dead->exit_status();
-            std::fprintf(stderr, "[up] %s exited (%s): stopping the others\n", dead->name().c_str(),
-                st.describe().c_str());
-            status = st.success() ? harbour::common::exit_ok : harbour::common::exit_failure;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Sleeps until a child exits or a signal makes wake_fd() readable, whichever comes first;
+    // when both have, the signal decides (stopping on request is a success).
+    auto* dead = group.wait_any(std::chrono::nanoseconds::max(), signals.wake_fd());
+    if (dead != nullptr && !harbour::common::shutdown_signals::requested()) {
+        const auto st = *dead->exit_status();
+        std::fprintf(stderr, "[up] %s exited (%s): stopping the others\n", dead->name().c_str(),
+            st.describe().c_str());
+        status = st.success() ? harbour::common::exit_ok : harbour::common::exit_failure;
     }
-    if (stop_signal.load() != 0) {
-        std::fprintf(stderr, "[up] signal %d: stopping %zu processes\n", stop_signal.load(),
-            group.children().size());
+    if (harbour::common::shutdown_signals::requested()) {
+        std::fprintf(stderr, "[up] signal %d: stopping %zu processes\n",
+            harbour::common::shutdown_signals::signal_number(), group.children().size());
     }
     group.stop_all(grace);
     for (auto& c : group.children()) {
