@@ -260,8 +260,9 @@ void process::impl::read_output()
         }
         // Once the child is reaped, only drain what is already there: a grandchild that keeps
         // the pipe open must not keep us (and the destructor) waiting.
+        // Until then no timeout: reaping writes to the wake pipe, which ends the wait.
         const bool draining = reaped.load();
-        const int rc = ::poll(p, n, draining ? 0 : 1000);
+        const int rc = ::poll(p, n, draining ? 0 : -1);
         if (rc < 0 && errno == EINTR) {
             continue;
         }
