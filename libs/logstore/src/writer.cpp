@@ -515,6 +515,13 @@ void writer::store_verdict(const run_key& key, run_track& t, const run_verdict& 
     set_complete_.bind(3, std::string_view(key.vessel_id)).bind(4, key.run_id);
     set_complete_.run();
     t.stored = v.complete;
+    if (v.complete) {
+        // A complete run needs its steps no more (the verdict is final); a late sample reloads
+        // them from the file. Keeps a long-lived logger's memory to the runs still open.
+        for (auto& steps : t.streams) {
+            steps.reset();
+        }
+    }
     // The verdict is what the logger's bookkeeping and the campaign wait for: on disk now.
     commit();
 }

@@ -914,7 +914,12 @@ TEST_F(logstore_test, a_complete_verdict_is_never_undone)
     write_samples(w, boat, 1, {5, 4});
     end_run(w, boat, 1, ls::outcome_stopped, 5, "plant");
     EXPECT_TRUE(w.finish_run(boat, 1, false).value_or(ls::run_verdict{}).complete);
-    // A DOCKED after the STOPPED becomes the outcome; its end would need state 6, but a run
+    // A sample after the verdict continues where the run was: no gap, a duplicate counted.
+    w.add_state(make_state(1, 5), boat);
+    w.add_state(make_state(1, 6), boat);
+    EXPECT_TRUE(w.take_gaps().empty());
+    EXPECT_EQ(w.counters().duplicates, 1);
+    // A DOCKED after the STOPPED becomes the outcome; its end would need command 5, but a run
     // found complete stays complete.
     end_run(w, boat, 1, ls::outcome_docked, 5, "pilot");
     const auto v = w.finish_run(boat, 1, true);
