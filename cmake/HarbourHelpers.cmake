@@ -52,9 +52,15 @@ function(harbour_add_executable name)
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
+# The test tiers, one per folder under tests/ (tests/CMakeLists.txt).
+set(HARBOUR_TEST_TIERS unit dds integration)
+
 # harbour_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [ENVIRONMENT ...] [TIMEOUT s])
 # A GoogleTest executable whose cases are discovered into CTest. DDS tests pass their own
 # CYCLONEDDS_URI through ENVIRONMENT so that each suite is pinned to loopback.
+# Every case is labelled with its tier and its topic, from the folder it is declared in
+# (tests/unit/waves → unit, waves), plus LABELS (more topics, e.g. waves), so `ctest -L unit` runs
+# one tier and `ctest -L waves` one topic. A case has exactly one tier label.
 function(harbour_add_test name)
   cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${A_SOURCES})
@@ -63,12 +69,58 @@ function(harbour_add_test name)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
   endif()
-  set(props TIMEOUT ${A_TIMEOUT})
-  if(A_LABELS)
-    list(APPEND props LABELS "${A_LABELS}")
+
+  # tests/<tier>/<suite>/...: the tier, then the suite folder's name as the first topic.
+  set(labels)
+  file(RELATIVE_PATH where ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  if(where AND NOT where MATCHES "^\\.\\.")
+    string(REPLACE "/" ";" parts "${where}")
+    list(LENGTH parts depth)
+    list(GET parts 0 tier)
+    if(tier IN_LIST HARBOUR_TEST_TIERS)
+      list(APPEND labels ${tier})
+      if(depth GREATER 1)
+        list(GET parts 1 topic)
+        list(APPEND labels ${topic})
+      endif()
+    endif()
   endif()
+  list(APPEND labels ${A_LABELS})
+  list(REMOVE_DUPLICATES labels)
+  set(tiers)
+  foreach(label IN LISTS labels)
+    if(label IN_LIST HARBOUR_TEST_TIERS)
+      list(APPEND tiers ${label})
+    endif()
+  endforeach()
+  list(LENGTH tiers tier_count)
+  if(NOT tier_count EQUAL 1)
+    list(JOIN HARBOUR_TEST_TIERS ", " known)
+    list(JOIN tiers ", " got)
+    message(FATAL_ERROR "${CMAKE_CURRENT_LIST_FILE}: harbour_add_test(${name}): needs exactly "
+      "one tier label (${known}: its folder tests/<tier>/ or LABELS), got ${tier_count}: '${got}'")
+  endif()
+
+  # The properties are set after discovery, on the TEST_LIST the discovery script defines,
+  # because gtest_discover_tests(PROPERTIES) splits a list value ("unit;waves") into separate
+  # arguments. Bracket arguments keep each list whole. Before the executable is built, CTest
+  # sees only the placeholder ${name}_NOT_BUILT, which gets the same labels.
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake)
+  file(WRITE ${script}
+    "# Written by harbour_add_test (cmake/HarbourHelpers.cmake); included after discovery.\n"
+    "if(DEFINED ${name}_TESTS)\n"
+    "  set(harbour_tests \${${name}_TESTS})\n"
+    "else()\n"
+    "  set(harbour_tests ${name}_NOT_BUILT)\n"
+    "endif()\n"
+    "if(harbour_tests)\n"
+    "  set_tests_properties(\${harbour_tests} PROPERTIES\n"
+    "    TIMEOUT ${A_TIMEOUT}\n"
+    "    LABELS [==[${labels}]==]\n")
   if(A_ENVIRONMENT)
-    list(APPEND props ENVIRONMENT "${A_ENVIRONMENT}")
+    file(APPEND ${script} "    ENVIRONMENT [==[${A_ENVIRONMENT}]==]\n")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES ${props})
+  file(APPEND ${script} "  )\nendif()\n")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 TEST_LIST ${name}_TESTS)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
 endfunction()

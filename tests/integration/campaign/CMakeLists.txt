@@ -4,14 +4,14 @@ set(campaign_bins harbour harbour-logger harbour-plant harbour-pilot)
 
 harbour_add_test(campaign_test SOURCES campaign_test.cpp
   DEPS harbour::launch harbour::logstore harbour::test_common
-  LABELS integration TIMEOUT 180
+  TIMEOUT 180
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 target_compile_definitions(campaign_test PRIVATE HARBOUR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(campaign_test ${campaign_bins})
 
 harbour_add_test(logger_restart_test SOURCES logger_restart_test.cpp
   DEPS harbour::launch harbour::logstore harbour::dds
-  LABELS integration TIMEOUT 180
+  TIMEOUT 180
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 target_compile_definitions(logger_restart_test PRIVATE HARBOUR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(logger_restart_test ${campaign_bins})

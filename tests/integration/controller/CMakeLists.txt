@@ -4,7 +4,7 @@
 # FAULT + rpm 0 on a non-finite output, bad models refused with exit 2. Children always reaped.
 harbour_add_test(controller_test SOURCES controller_test.cpp
   DEPS harbour::dds harbour::ann harbour::dataset harbour::logstore harbour::test_common
-  LABELS integration ENVIRONMENT CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG} TIMEOUT 300)
+  ENVIRONMENT CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG} TIMEOUT 300)
 add_dependencies(controller_test harbour-plant harbour-pilot harbour-logger harbour-controller)
 target_compile_definitions(controller_test PRIVATE
   HARBOUR_PLANT_EXE="$<TARGET_FILE:harbour-plant>"

@@ -4,7 +4,7 @@
 # once into this build directory (a file lock serialises the ctest processes that share them).
 harbour_add_test(predict_cli_test SOURCES predict_cli_test.cpp
   DEPS harbour::test_common nlohmann_json::nlohmann_json
-  LABELS integration TIMEOUT 300
+  TIMEOUT 300
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 add_dependencies(predict_cli_test harbour harbour-plant harbour-pilot harbour-logger
   harbour-controller)

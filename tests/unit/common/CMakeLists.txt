@@ -1,1 +1,1 @@
-harbour_add_test(signals_test SOURCES signals_test.cpp DEPS harbour::common LABELS unit TIMEOUT 30)
+harbour_add_test(signals_test SOURCES signals_test.cpp DEPS harbour::common TIMEOUT 30)

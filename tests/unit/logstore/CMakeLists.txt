@@ -1,1 +1,1 @@
-harbour_add_test(logstore_test SOURCES logstore_test.cpp DEPS harbour::logstore LABELS unit)
+harbour_add_test(logstore_test SOURCES logstore_test.cpp DEPS harbour::logstore)
