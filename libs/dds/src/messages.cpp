@@ -17,6 +17,8 @@ const char* event_kind_name(harbour_msg_EventKind k)
         return "FAULT";
     case harbour_msg_EVENT_STOPPED:
         return "STOPPED";
+    case harbour_msg_EVENT_LOGGED:
+        return "LOGGED";
     }
     return "UNKNOWN";
 }

@@ -150,6 +150,20 @@ qos_profile events_nonblocking()
     return q;
 }
 
+qos_profile presence()
+{
+    qos_profile q;
+    q.reliable().keep_last(1).transient_local(1).liveliness_automatic(liveliness_lease);
+    return q;
+}
+
+qos_profile monitor(std::int32_t depth)
+{
+    qos_profile q;
+    q.best_effort().keep_last(depth).volatile_durability().liveliness_automatic(liveliness_lease);
+    return q;
+}
+
 } // namespace qos
 
 } // namespace harbour::dds

@@ -54,15 +54,15 @@ waitset::waitset(const participant& pp)
 {
 }
 
-void waitset::attach(const entity& e, dds_attach_t token)
+void waitset::attach(dds_entity_t e, dds_attach_t token)
 {
-    check(dds_waitset_attach(handle(), e.handle(), token), "dds_waitset_attach");
+    check(dds_waitset_attach(handle(), e, token), "dds_waitset_attach");
     triggered_.resize(triggered_.size() + 1);
 }
 
-void waitset::detach(const entity& e)
+void waitset::detach(dds_entity_t e)
 {
-    check(dds_waitset_detach(handle(), e.handle()), "dds_waitset_detach");
+    check(dds_waitset_detach(handle(), e), "dds_waitset_detach");
     if (!triggered_.empty()) {
         triggered_.pop_back();
     }
@@ -104,33 +104,43 @@ bool wait_for_match(
         = timeout.count() >= DDS_INFINITY ? DDS_NEVER : dds_time() + to_duration(timeout);
     const dds_entity_t pp = check(dds_get_participant(ent), "dds_get_participant");
     entity ws(dds_create_waitset(pp), "dds_create_waitset");
-    check(dds_set_status_mask(
-              ent, is_writer ? DDS_PUBLICATION_MATCHED_STATUS : DDS_SUBSCRIPTION_MATCHED_STATUS),
-        "dds_set_status_mask");
+    // The caller's status mask (a node may watch other statuses of this entity) is put back
+    // whatever way this returns.
+    uint32_t old_mask = 0;
+    check(dds_get_status_mask(ent, &old_mask), "dds_get_status_mask");
+    const uint32_t matched
+        = is_writer ? DDS_PUBLICATION_MATCHED_STATUS : DDS_SUBSCRIPTION_MATCHED_STATUS;
+    check(dds_set_status_mask(ent, old_mask | matched), "dds_set_status_mask");
+    struct restore {
+        dds_entity_t ws, ent;
+        uint32_t mask;
+        ~restore()
+        {
+            (void)dds_waitset_detach(ws, ent);
+            (void)dds_set_status_mask(ent, mask);
+        }
+    };
     check(dds_waitset_attach(ws.handle(), ent, 0), "dds_waitset_attach");
+    const restore put_back{ws.handle(), ent, old_mask};
     for (;;) {
         // Reading the status resets its trigger, so the next wait blocks until it changes.
         if (count() >= n) {
-            (void)dds_waitset_detach(ws.handle(), ent);
             return true;
         }
         dds_attach_t token = 0;
         const dds_return_t rc = check(
             dds_waitset_wait_until(ws.handle(), &token, 1, deadline), "dds_waitset_wait_until");
         if (rc == 0 && dds_time() >= deadline) {
-            const bool ok = count() >= n;
-            (void)dds_waitset_detach(ws.handle(), ent);
-            return ok;
+            return count() >= n;
         }
     }
 }
 
 namespace {
-extern "C" void data_available_trampoline(dds_entity_t, void* arg)
+template <class F> void guarded(callback_slot* slot, F&& f)
 {
-    auto* slot = static_cast<callback_slot*>(arg);
     try {
-        slot->fn();
+        f();
     } catch (...) {
         // Never let an exception unwind through Cyclone's C code.
         std::lock_guard lock(slot->mutex);
@@ -139,15 +149,37 @@ extern "C" void data_available_trampoline(dds_entity_t, void* arg)
         }
     }
 }
+
+extern "C" void data_available_trampoline(dds_entity_t, void* arg)
+{
+    auto* slot = static_cast<callback_slot*>(arg);
+    if (slot->fn) {
+        guarded(slot, [&] { slot->fn(); });
+    }
+}
+
+extern "C" void liveliness_trampoline(
+    dds_entity_t, const dds_liveliness_changed_status_t status, void* arg)
+{
+    auto* slot = static_cast<callback_slot*>(arg);
+    if (slot->on_liveliness) {
+        guarded(slot, [&] { slot->on_liveliness(status); });
+    }
+}
 } // namespace
 
-void set_data_available(dds_entity_t reader, callback_slot* slot)
+void set_listeners(dds_entity_t reader, callback_slot* slot)
 {
     dds_listener_t* l = dds_create_listener(slot);
     if (l == nullptr) {
         throw std::bad_alloc();
     }
-    dds_lset_data_available(l, data_available_trampoline);
+    if (slot->fn) {
+        dds_lset_data_available(l, data_available_trampoline);
+    }
+    if (slot->on_liveliness) {
+        dds_lset_liveliness_changed(l, liveliness_trampoline);
+    }
     const dds_return_t rc = dds_set_listener(reader, l);
     dds_delete_listener(l);
     check(rc, "dds_set_listener");

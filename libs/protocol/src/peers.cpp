@@ -90,6 +90,11 @@ void peer_table::set_own(std::uint32_t endpoint_bit, std::vector<peer_id> peers)
     own_[static_cast<std::size_t>(bit_index(endpoint_bit))] = std::move(peers);
 }
 
+const std::vector<peer_id>& peer_table::own(std::uint32_t endpoint_bit) const
+{
+    return own_[static_cast<std::size_t>(bit_index(endpoint_bit))];
+}
+
 bool peer_table::own_has(std::uint32_t bit, const peer_id& p) const
 {
     const auto& v = own_[static_cast<std::size_t>(bit_index(bit))];

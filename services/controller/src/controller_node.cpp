@@ -43,7 +43,7 @@ const dds::guard_condition& controller_node::wake_guard() const
     return node_->wake_guard();
 }
 
-const commander::commander_counters& controller_node::commander_counters() const
+commander::commander_counters controller_node::commander_counters() const
 {
     return node_->counters();
 }

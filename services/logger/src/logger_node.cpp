@@ -1,22 +1,25 @@
+// The logger's DDS edge: every sample to logstore::writer; verdicts as RunEvent LOGGED. Runs on the
+// node's loop thread only (no receive-thread handlers): it is off every lockstep step's critical
+// path, and takes from its readers at most every drain_interval.
+
 #include "harbour/logger/logger_node.hpp"
 
 #include "harbour/logstore/records.hpp"
+#include "harbour/node/convert.hpp"
+#include "harbour/node/presence.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <bit>
 #include <map>
-#include <set>
-#include <thread>
 
 namespace harbour::logger {
 
 namespace {
 
-constexpr dds_attach_t token_guard = 0;
-constexpr dds_attach_t token_data = 1;
+namespace ep = protocol::endpoint;
+using clock = std::chrono::steady_clock;
 
 const char* command_source_name(harbour_msg_CommandSource s)
 {
@@ -55,43 +58,75 @@ std::string wave_json(const harbour_msg_RunControl& c)
 } // namespace
 
 struct logger_node::impl {
+    logger_options opt;
+    logstore::writer writer; // first: a bad --db fails before any DDS entity exists
+    dds::node n;
+    dds::topic<harbour_msg_ShipState> t_state;
+    dds::topic<harbour_msg_ShipCommand> t_command;
+    dds::topic<harbour_msg_WaveForce> t_wave;
+    dds::topic<harbour_msg_RunControl> t_control;
+    dds::topic<harbour_msg_DockingGoal> t_goal;
+    dds::topic<harbour_msg_RunEvent> t_event;
+    dds::reader<harbour_msg_ShipState> r_state;
+    dds::reader<harbour_msg_ShipCommand> r_command;
+    dds::reader<harbour_msg_WaveForce> r_wave;
+    dds::reader<harbour_msg_RunControl> r_control;
+    dds::reader<harbour_msg_DockingGoal> r_goal;
+    dds::reader<harbour_msg_RunEvent> r_event;
+    dds::writer<harbour_msg_RunEvent> w_event;
+    dds::read_condition c_state, c_command, c_wave, c_control, c_goal, c_event;
+    node::presence_link presence;
+    logger_counters counters;
+    // Runs that ended and wait for their verdict: when their terminal event was logged.
+    std::map<std::pair<std::string, std::int64_t>, clock::time_point> undecided;
+    clock::time_point next_drain{};
+
     explicit impl(logger_options o)
         : opt(std::move(o))
         , writer(opt.db_path, opt.batching)
-        , pp(opt.domain)
-        , t_state(pp)
-        , t_command(pp)
-        , t_wave(pp)
-        , t_control(pp)
-        , t_goal(pp)
-        , t_event(pp)
-        , r_state(pp, t_state, dds::qos::state_stream())
-        , r_command(pp, t_command, dds::qos::state_stream())
-        , r_wave(pp, t_wave, dds::qos::state_stream())
-        , r_control(pp, t_control, dds::qos::latched())
-        , r_goal(pp, t_goal, dds::qos::latched())
-        , r_event(pp, t_event, dds::qos::events())
+        , n(opt.domain)
+        , t_state(n.pp())
+        , t_command(n.pp())
+        , t_wave(n.pp())
+        , t_control(n.pp())
+        , t_goal(n.pp())
+        , t_event(n.pp())
+        , r_state(n.pp(), t_state, dds::qos::state_stream())
+        , r_command(n.pp(), t_command, dds::qos::state_stream())
+        , r_wave(n.pp(), t_wave, dds::qos::state_stream())
+        , r_control(n.pp(), t_control, dds::qos::latched())
+        , r_goal(n.pp(), t_goal, dds::qos::latched())
+        , r_event(n.pp(), t_event, dds::qos::events())
+        , w_event(n.pp(), t_event, dds::qos::events())
         , c_state(r_state)
         , c_command(r_command)
         , c_wave(r_wave)
         , c_control(r_control)
         , c_goal(r_goal)
         , c_event(r_event)
-        , guard(pp)
-        , ws(pp)
+        , presence(n, opt.name, protocol::role_bit(protocol::role::logger), opt.vessel)
     {
-        ws.attach(guard, token_guard);
-        for (const dds::entity* c :
-            {static_cast<const dds::entity*>(&c_state), static_cast<const dds::entity*>(&c_command),
-                static_cast<const dds::entity*>(&c_wave),
-                static_cast<const dds::entity*>(&c_control),
-                static_cast<const dds::entity*>(&c_goal),
-                static_cast<const dds::entity*>(&c_event)}) {
-            ws.attach(*c, token_data);
+        presence.add(ep::state_reader, r_state);
+        presence.add(ep::command_reader, r_command);
+        presence.add(ep::wave_reader, r_wave);
+        presence.add(ep::event_reader, r_event);
+        presence.add(ep::event_writer, w_event);
+        for (const dds::read_condition* c :
+            {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event}) {
+            n.on_trigger(*c, [this] { on_data(); });
+        }
+        n.on_timer([this](clock::time_point now) { on_timer(now); },
+            [this]() -> std::optional<clock::time_point> { return next_deadline(); });
+        // A restarted logger decides the runs an earlier one left undecided.
+        const auto now = clock::now();
+        for (const auto& key : writer.undecided_runs()) {
+            undecided.emplace(key, now);
         }
     }
 
-    // Whether a sample belongs in the log; counts and explains the ones that do not.
+    ~impl() { n.close(); }
+
+    // Whether a sample belongs in the log; counts the ones that do not.
     bool accept(std::string_view vessel, std::uint32_t run_id, long long step, const char* what)
     {
         if (!opt.vessel.empty() && vessel != opt.vessel) {
@@ -103,21 +138,6 @@ struct logger_node::impl {
             spdlog::debug(
                 "ignored {} with run_id {} step {} (not part of a run)", what, run_id, step);
             return false;
-        }
-        auto [it, inserted] = run_vessel.emplace(run_id, std::string(vessel));
-        if (!inserted && it->second != vessel) {
-            // runs.run_id is the primary key: two vessels may not share one in a log.
-            ++counters.ignored;
-            if (warned_clash.insert(run_id).second) {
-                spdlog::warn("run {} already belongs to vessel '{}'; ignoring '{}' samples of it",
-                    run_id, it->second, vessel);
-            }
-            return false;
-        }
-        if (ended.count(run_id) != 0) {
-            // The state after a run's last command comes after its terminal event: commit it at
-            // once, so that a run is complete on disk soon after it ends.
-            flush_now = true;
         }
         return true;
     }
@@ -203,8 +223,12 @@ struct logger_node::impl {
 
     void take_events()
     {
-        r_event.take_each([this](const harbour_msg_RunEvent& e, const dds_sample_info_t&) {
+        const auto now = clock::now();
+        r_event.take_each([&](const harbour_msg_RunEvent& e, const dds_sample_info_t&) {
             const auto vessel = dds::get_string(e.vessel_id);
+            if (e.kind == harbour_msg_EVENT_LOGGED) {
+                return; // a verdict, ours or another logger's: not part of the run
+            }
             if (!accept(vessel, e.run_id, e.step, "RunEvent")) {
                 return;
             }
@@ -214,9 +238,10 @@ struct logger_node::impl {
                 std::string(dds::get_string(e.reason))};
             writer.add_event(row, std::string(vessel));
             if (logstore::is_terminal(row.kind)) {
-                ended.insert(e.run_id);
-                spdlog::info("run {} {} at step {} (t = {:.1f} s) by {}{}{}", e.run_id, row.kind,
-                    e.step, e.t, row.origin, row.reason.empty() ? "" : ": ", row.reason);
+                undecided.emplace(std::make_pair(std::string(vessel), std::int64_t{e.run_id}), now);
+                spdlog::info("run {} of '{}' {} at step {} (t = {:.1f} s) by {}{}{}", e.run_id,
+                    vessel, row.kind, e.step, e.t, row.origin, row.reason.empty() ? "" : ": ",
+                    row.reason);
             }
         });
     }
@@ -231,42 +256,99 @@ struct logger_node::impl {
         }
     }
 
+    void publish_verdict(
+        const std::string& vessel, std::int64_t run_id, const logstore::run_verdict& v)
+    {
+        protocol::run_event e;
+        e.vessel = vessel;
+        e.run_id = static_cast<std::uint32_t>(run_id);
+        e.kind = protocol::event_kind::logged;
+        e.step = v.last_state_step;
+        e.origin = opt.name;
+        e.reason = v.complete ? "complete" : v.detail;
+        harbour_msg_RunEvent m;
+        node::to_wire(e, m);
+        n.send(w_event, m);
+        if (v.complete) {
+            ++counters.complete;
+            spdlog::debug("run {} of '{}' logged complete", run_id, vessel);
+        } else {
+            ++counters.incomplete;
+            spdlog::warn("run {} of '{}' logged INCOMPLETE: {}", run_id, vessel, v.detail);
+        }
+    }
+
+    // Gives every ended run its verdict: once it is complete, or after the patience.
+    void decide(clock::time_point now, bool force_all)
+    {
+        for (auto it = undecided.begin(); it != undecided.end();) {
+            const bool force = force_all || now - it->second >= opt.verdict_patience;
+            const auto v = writer.finish_run(it->first.first, it->first.second, force);
+            if (v) {
+                publish_verdict(it->first.first, it->first.second, *v);
+                it = undecided.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
     void drain()
     {
         take_controls();
         take_samples();
         take_events();
-        if (flush_now) {
-            writer.flush();
-            flush_now = false;
+        report_gaps();
+    }
+
+    // Data arrived: take everything, then let samples gather for drain_interval (the readers
+    // keep every sample, reliable and KEEP_ALL, so waiting loses nothing).
+    void on_data()
+    {
+        const auto now = clock::now();
+        drain();
+        decide(now, false);
+        writer.poll();
+        if (opt.drain_interval.count() > 0) {
+            next_drain = now + opt.drain_interval;
+            for (const dds::read_condition* c :
+                {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event}) {
+                n.pause(*c, next_drain);
+            }
         }
     }
 
-    logger_options opt;
-    logstore::writer writer; // first: a bad --db fails before any DDS entity exists
-    dds::participant pp;
-    dds::topic<harbour_msg_ShipState> t_state;
-    dds::topic<harbour_msg_ShipCommand> t_command;
-    dds::topic<harbour_msg_WaveForce> t_wave;
-    dds::topic<harbour_msg_RunControl> t_control;
-    dds::topic<harbour_msg_DockingGoal> t_goal;
-    dds::topic<harbour_msg_RunEvent> t_event;
-    dds::reader<harbour_msg_ShipState> r_state;
-    dds::reader<harbour_msg_ShipCommand> r_command;
-    dds::reader<harbour_msg_WaveForce> r_wave;
-    dds::reader<harbour_msg_RunControl> r_control;
-    dds::reader<harbour_msg_DockingGoal> r_goal;
-    dds::reader<harbour_msg_RunEvent> r_event;
-    dds::read_condition c_state, c_command, c_wave, c_control, c_goal, c_event;
-    dds::guard_condition guard;
-    dds::waitset ws;
+    void on_timer(clock::time_point now)
+    {
+        writer.poll();
+        decide(now, false);
+    }
 
-    std::atomic<bool> stop_requested{false};
-    std::map<std::int64_t, std::string> run_vessel;
-    std::set<std::int64_t> warned_clash;
-    std::set<std::int64_t> ended;
-    bool flush_now = false;
-    logger_counters counters;
+    std::optional<clock::time_point> next_deadline() const
+    {
+        // The writer commits on its own clock: wake at least that often while a batch may be
+        // open, and when the next verdict falls due.
+        std::optional<clock::time_point> next = clock::now()
+            + std::min<std::chrono::nanoseconds>(
+                opt.batching.batch_interval, std::chrono::milliseconds(100));
+        for (const auto& [key, since] : undecided) {
+            (void)key;
+            next = std::min(*next, since + opt.verdict_patience);
+        }
+        return next;
+    }
+
+    std::string summary()
+    {
+        auto lock = n.lock();
+        const auto& c = counters;
+        const auto& w = writer.counters();
+        return fmt::format("logged {} states, {} commands, {} wave forces, {} events, {} runs "
+                           "started; {} ignored, {} duplicates, {} gaps ({} missing steps); runs "
+                           "complete {}, incomplete {}; {} commits to {}",
+            c.states, c.commands, c.waves, c.events, c.controls, c.ignored, w.duplicates, c.gaps,
+            c.missing_steps, c.complete, c.incomplete, w.commits, writer.path());
+    }
 };
 
 logger_node::logger_node(logger_options options)
@@ -282,60 +364,47 @@ logger_node::~logger_node() = default;
 void logger_node::run()
 {
     auto& m = *impl_;
-    // The writer commits on its own clock; wake at least that often to honour it when quiet.
-    const auto tick = std::min<std::chrono::nanoseconds>(
-        m.opt.batching.batch_interval, std::chrono::milliseconds(100));
-    auto last_drain = std::chrono::steady_clock::now();
-    while (!m.stop_requested.load()) {
-        for (dds_attach_t t : m.ws.wait(tick)) {
-            if (t == token_guard) {
-                m.guard.take();
-                m.stop_requested = true;
-            }
-        }
-        // Let samples gather for the rest of the interval (see logger_options::drain_interval);
-        // a stop request is answered at once.
-        const auto due = last_drain + m.opt.drain_interval;
-        if (!m.stop_requested.load() && std::chrono::steady_clock::now() < due) {
-            std::this_thread::sleep_until(due);
-        }
-        last_drain = std::chrono::steady_clock::now();
+    m.presence.start();
+    m.n.run();
+    // Whatever arrived before the signal is still in the readers: take it, decide what can be
+    // decided from it, then commit.
+    {
+        auto lock = m.n.lock();
         m.drain();
-        m.writer.poll();
+        m.decide(clock::now(), true);
+        m.writer.flush();
         m.report_gaps();
+        // The verdicts just published should reach their readers before the participant goes;
+        // one that does not acknowledge within the half second misses them (the log has them).
+        (void)m.n.drain(lock, std::chrono::milliseconds(500));
     }
-    // Whatever arrived before the signal is still in the readers: take it, then commit.
-    m.drain();
-    m.writer.flush();
-    m.report_gaps();
+    try {
+        m.w_event.wait_for_acks(std::chrono::milliseconds(500));
+    } catch (const dds::error&) {
+        // As above: a timeout only means a reader missed the last verdicts.
+    }
     spdlog::info("{}", summary());
 }
 
 void logger_node::stop()
 {
-    impl_->stop_requested = true;
-    impl_->guard.trigger();
+    impl_->n.stop();
 }
 
 const dds::guard_condition& logger_node::wake_guard() const
 {
-    return impl_->guard;
+    return impl_->n.wake_guard();
 }
 
-const logger_counters& logger_node::counters() const
+logger_counters logger_node::counters() const
 {
+    auto lock = impl_->n.lock();
     return impl_->counters;
 }
 
 std::string logger_node::summary() const
 {
-    const auto& c = impl_->counters;
-    const auto& w = impl_->writer.counters();
-    return fmt::format("logged {} states, {} commands, {} wave forces, {} events, {} runs "
-                       "started; {} ignored, {} duplicates, {} gaps ({} missing steps), "
-                       "{} commits to {}",
-        c.states, c.commands, c.waves, c.events, c.controls, c.ignored, w.duplicates, c.gaps,
-        c.missing_steps, w.commits, impl_->writer.path());
+    return impl_->summary();
 }
 
 } // namespace harbour::logger

@@ -4,6 +4,7 @@
 #include "harbour/dds/entity.hpp"
 #include "harbour/dds/error.hpp"
 #include "harbour/dds/messages.hpp"
+#include "harbour/dds/node.hpp"
 #include "harbour/dds/outbox.hpp"
 #include "harbour/dds/qos.hpp"
 #include "harbour/dds/signals.hpp"

@@ -28,6 +28,8 @@ HARBOUR_DDS_TOPIC(harbour_msg_DockingGoal, "harbour_DockingGoal", true);
 HARBOUR_DDS_TOPIC(harbour_msg_RunEvent, "harbour_RunEvent", true);
 // model_json is an unbounded string (a pointer): read it with reader::take_each.
 HARBOUR_DDS_TOPIC(harbour_msg_ModelUpdate, "harbour_ModelUpdate", false);
+// matches is a sequence (a pointer): read it with reader::take_each.
+HARBOUR_DDS_TOPIC(harbour_msg_Presence, "harbour_Presence", false);
 
 #undef HARBOUR_DDS_TOPIC
 

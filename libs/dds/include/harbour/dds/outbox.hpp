@@ -39,32 +39,33 @@ public:
     // How many samples had to be queued since construction.
     std::uint64_t deferred() const { return deferred_; }
 
-    // Sends everything queued, in order. `lock` (the owner's, held on entry and on return) is
-    // released while waiting for acknowledgements. Throws dds::error (DDS_RETCODE_TIMEOUT) if a
-    // sample could not be sent for `give_up_after` — a matched reader stopped acknowledging.
-    void drain(std::unique_lock<std::mutex>& lock,
-        std::chrono::nanoseconds give_up_after = std::chrono::seconds(10))
+    // Sends what is queued, in order, for at most about `max_wait`: when the front sample cannot
+    // go, waits for acknowledgements with `lock` (the owner's, held on entry and on return)
+    // released, then tries again. Returns true when the queue is empty. A reader that stopped
+    // acknowledging keeps the queue full: the caller goes on with its loop (events, timers) and
+    // drains again later — nothing is dropped.
+    bool drain(std::unique_lock<std::mutex>& lock,
+        std::chrono::nanoseconds max_wait = std::chrono::milliseconds(20))
     {
-        const auto start = std::chrono::steady_clock::now();
+        const auto until = std::chrono::steady_clock::now() + max_wait;
         while (!queue_.empty()) {
             if (queue_.front().send()) {
                 queue_.pop_front();
                 continue;
             }
-            if (std::chrono::steady_clock::now() - start > give_up_after) {
-                throw error("dds_write", DDS_RETCODE_TIMEOUT,
-                    "a matched reader did not acknowledge for "
-                        + std::to_string(
-                            std::chrono::duration_cast<std::chrono::seconds>(give_up_after).count())
-                        + " s");
+            const auto now = std::chrono::steady_clock::now();
+            if (now >= until) {
+                return false;
             }
             const dds_entity_t w = queue_.front().writer;
             lock.unlock();
-            // Waits until everything written is acknowledged (or 50 ms); a timeout just means
-            // "try again".
-            (void)dds_wait_for_acks(w, DDS_MSECS(50));
+            // Returns when everything written is acknowledged, or at `until`; either way try
+            // again.
+            (void)dds_wait_for_acks(
+                w, std::chrono::duration_cast<std::chrono::nanoseconds>(until - now).count());
             lock.lock();
         }
+        return true;
     }
 
 private:

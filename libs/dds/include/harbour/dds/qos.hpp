@@ -68,6 +68,14 @@ qos_profile latched();
 qos_profile events();
 // events() for a writer used on the receive thread (see state_stream_nonblocking()).
 qos_profile events_nonblocking();
+// Presence: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance (participant), automatic
+// liveliness with liveliness_lease, so a process that stops running (SIGSTOP, a hang) is seen
+// not alive within the lease while its participant is still there.
+qos_profile presence();
+// For observers that must never slow the lockstep or hold its writers (a dashboard): a
+// BEST_EFFORT, KEEP_LAST `depth`, VOLATILE reader of ShipState, ShipCommand or WaveForce. It
+// matches the state_stream() writers; they never wait for it, and it may miss samples.
+qos_profile monitor(std::int32_t depth = 8);
 
 } // namespace qos
 

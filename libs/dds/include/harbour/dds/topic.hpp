@@ -33,9 +33,10 @@ bool wait_for_match(
 // Participant GUIDs of the matched remote (or local) endpoints, one per endpoint.
 std::vector<dds_guid_t> matched_participants(dds_entity_t ent, bool is_writer);
 
-// A data-available callback owned by a reader; Cyclone's listener argument points at it.
+// The listener callbacks owned by a reader; Cyclone's listener argument points at it.
 struct callback_slot {
-    std::function<void()> fn;
+    std::function<void()> fn; // data available
+    std::function<void(const dds_liveliness_changed_status_t&)> on_liveliness;
     std::mutex mutex;
     std::exception_ptr error;
     void rethrow()
@@ -46,8 +47,9 @@ struct callback_slot {
         }
     }
 };
-// Installs a listener calling slot->fn on DATA_AVAILABLE (exceptions caught into slot->error).
-void set_data_available(dds_entity_t reader, callback_slot* slot);
+// Installs a listener calling slot->fn on DATA_AVAILABLE and slot->on_liveliness on
+// LIVELINESS_CHANGED, for those that are set (exceptions caught into slot->error).
+void set_listeners(dds_entity_t reader, callback_slot* slot);
 } // namespace detail
 
 // Whether two GUIDs are the same.
@@ -103,8 +105,8 @@ public:
             "dds_get_publication_matched_status");
         return st;
     }
-    // True once at least n readers are matched; false on timeout. Changes this writer's status
-    // mask (to PUBLICATION_MATCHED) while it waits.
+    // True once at least n readers are matched; false on timeout. Adds PUBLICATION_MATCHED to
+    // this writer's status mask while it waits, and puts the mask back.
     bool wait_for_readers(std::uint32_t n, std::chrono::nanoseconds timeout) const
     {
         return detail::wait_for_match(handle(), true, n, timeout);
@@ -143,10 +145,18 @@ public:
     // rethrow_callback_error(). Replaces an earlier callback. Throws dds::error.
     void on_data_available(std::function<void()> fn)
     {
-        auto slot = std::make_unique<detail::callback_slot>();
+        auto slot = next_slot();
         slot->fn = std::move(fn);
-        detail::set_data_available(handle(), slot.get());
-        callback_ = std::move(slot);
+        install(std::move(slot));
+    }
+    // Calls fn on Cyclone's thread at every change of the matched writers' liveliness, one
+    // writer at a time (status.last_publication_handle names it): a waitset on the status would
+    // only see the sum of several changes. Same rules as on_data_available.
+    void on_liveliness_changed(std::function<void(const dds_liveliness_changed_status_t&)> fn)
+    {
+        auto slot = next_slot();
+        slot->on_liveliness = std::move(fn);
+        install(std::move(slot));
     }
     // Rethrows the first exception a data-available callback let escape, if any.
     void rethrow_callback_error() const
@@ -242,14 +252,28 @@ public:
     {
         return detail::matched_participants(handle(), false);
     }
-    // True once at least n writers are matched; false on timeout. Changes this reader's status
-    // mask (to SUBSCRIPTION_MATCHED) while it waits.
+    // True once at least n writers are matched; false on timeout. Adds SUBSCRIPTION_MATCHED to
+    // this reader's status mask while it waits, and puts the mask back.
     bool wait_for_writers(std::uint32_t n, std::chrono::nanoseconds timeout) const
     {
         return detail::wait_for_match(handle(), false, n, timeout);
     }
 
 private:
+    std::unique_ptr<detail::callback_slot> next_slot() const
+    {
+        auto slot = std::make_unique<detail::callback_slot>();
+        if (callback_) {
+            slot->fn = callback_->fn;
+            slot->on_liveliness = callback_->on_liveliness;
+        }
+        return slot;
+    }
+    void install(std::unique_ptr<detail::callback_slot> slot)
+    {
+        detail::set_listeners(handle(), slot.get());
+        callback_ = std::move(slot);
+    }
     std::unique_ptr<detail::callback_slot> callback_;
     struct loan_guard {
         dds_entity_t rd;

@@ -40,8 +40,10 @@ public:
     explicit waitset(const participant& pp);
 
     // `token` is returned by wait() when `e` triggers.
-    void attach(const entity& e, dds_attach_t token);
-    void detach(const entity& e);
+    void attach(const entity& e, dds_attach_t token) { attach(e.handle(), token); }
+    void detach(const entity& e) { detach(e.handle()); }
+    void attach(dds_entity_t e, dds_attach_t token);
+    void detach(dds_entity_t e);
 
     // Blocks until at least one attached entity is triggered or `timeout` passes. Returns the
     // tokens of the triggered ones (empty on timeout); valid until the next wait. Throws

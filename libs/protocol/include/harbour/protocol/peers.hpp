@@ -109,6 +109,7 @@ public:
     // This process's own side: the participants its endpoints of one kind (one endpoint bit) are
     // matched with now.
     void set_own(std::uint32_t endpoint_bit, std::vector<peer_id> peers);
+    const std::vector<peer_id>& own(std::uint32_t endpoint_bit) const;
 
     // Whether a run of a plant (this process) could start now.
     readiness check_plant_run(const run_needs& needs) const;

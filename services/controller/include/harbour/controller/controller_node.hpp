@@ -32,7 +32,7 @@ public:
     const dds::guard_condition& wake_guard() const;
 
     const ann_policy& policy() const { return *policy_; }
-    const commander::commander_counters& commander_counters() const;
+    commander::commander_counters commander_counters() const; // a copy, under the node lock
     // Commander, network and model-update counts on one line (printed by run() at exit).
     std::string summary() const;
 

@@ -1,8 +1,12 @@
 #pragma once
 // The logger: subscribes to every harbour topic and records every sample in the SQLite run log
 // (libs/logstore, docs/logging.md). Loses nothing it receives: batched commits every 100 ms, at
-// every terminal RunEvent, right after any sample of a run that already ended, and at shutdown.
-// Gaps in a run's step sequence are reported (spdlog warning) and counted in runs.gaps.
+// every verdict and at shutdown. Gaps in a run's step sequence are reported (spdlog warning) and
+// counted in runs.gaps. Once a run has ended it gives its verdict: as soon as every sample the
+// run must have is logged, or `verdict_patience` after its terminal event with what is missing, it
+// records runs.complete and publishes RunEvent LOGGED (reason "complete", or what is missing), so
+// that whoever drives the runs knows the run is on disk, whole or not. It announces its Presence
+// (role logger): a plant told to wait for a logger starts a run only when it hears everything.
 
 #include "harbour/dds/dds.hpp"
 #include "harbour/logstore/writer.hpp"
@@ -25,6 +29,10 @@ struct logger_options {
     // cores the logger's wake-ups cost plant, commander and wave provider their turn). 0: take
     // at every wake-up.
     std::chrono::microseconds drain_interval{std::chrono::milliseconds(5)};
+    // After a run's terminal event, how long (wall) its missing samples may still arrive before
+    // the run is declared incomplete.
+    std::chrono::milliseconds verdict_patience{2000};
+    std::string name = "logger"; // its Presence name and the origin of its LOGGED events
 };
 
 // What a user of the logger cares about; summary() prints them on one line.
@@ -33,6 +41,7 @@ struct logger_counters {
     std::uint64_t ignored = 0; // run_id 0, negative step, other vessel
     std::uint64_t gaps = 0; // gaps reported (each may span several steps)
     std::uint64_t missing_steps = 0;
+    std::uint64_t complete = 0, incomplete = 0; // verdicts given
 };
 
 class logger_node {
@@ -50,7 +59,8 @@ public:
     // The guard condition that wakes run(): register it with dds::shutdown_signals::notify.
     const dds::guard_condition& wake_guard() const;
 
-    const logger_counters& counters() const;
+    // A copy taken under the node's lock.
+    logger_counters counters() const;
     std::string summary() const;
 
 private:

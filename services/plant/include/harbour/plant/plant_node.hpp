@@ -1,14 +1,18 @@
 #pragma once
-// The plant: the 3-DOF dynamics (libs/dynamics) behind the harbour topics, following the run
-// protocol of docs/protocol.md (LOCKSTEP and REALTIME, several vessels at once, one run per
-// vessel). The node owns its DDS entities; run() is its loop. Deleting the node deletes them.
+// harbour-plant's node: the plant side of the run protocol (protocol::plant_vessel, one per
+// vessel, each with its own ship) behind the harbour topics. This class only moves samples: it
+// converts them at the DDS edge, feeds the vessels, and publishes what they ask for. The protocol
+// itself (lockstep, real time, readiness, re-sends, holds) is libs/protocol's, tested there.
 
 #include "harbour/dds/dds.hpp"
 #include "harbour/dynamics/ship.hpp"
+#include "harbour/protocol/plant_run.hpp"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace harbour::plant {
 
@@ -20,57 +24,34 @@ enum class dispatch { listener, waitset };
 struct plant_options {
     dds_domainid_t domain = 0;
     std::string vessel; // serve only this vessel id; empty: every vessel
-    dynamics::ship_params ship; // the boat every vessel is simulated with
+    dynamics::ship_params ship; // the boat of every vessel without a ship of its own
+    std::map<std::string, dynamics::ship_params> ships; // vessel id → its own boat
     std::string name = "plant"; // origin of the plant's RunEvents
-    // Lockstep: ShipState(0) is published only once this many ShipState readers are matched
-    // (and one process has both a ShipState reader and a ShipCommand writer): 2 when a logger
-    // must see step 0 as well.
+    // Lockstep: ShipState(0) waits for this many announced ShipState readers (matched both ways)
+    // and for one process of every role in wait_for (e.g. the logger).
     std::uint32_t min_state_readers = 1;
+    std::vector<protocol::role> wait_for;
     plant::dispatch dispatch = plant::dispatch::listener;
 };
 
-// What a user of the plant cares about; summary() prints them on one line.
-struct plant_counters {
-    std::uint64_t runs_started = 0;
-    std::uint64_t runs_timeout = 0;
-    std::uint64_t runs_aborted = 0;
-    std::uint64_t runs_fault = 0;
-    std::uint64_t runs_stopped = 0;
-    std::uint64_t runs_ended_by_commander = 0; // DOCKED or FAULT from the commander
-    std::uint64_t controls_rejected = 0; // invalid RunControl (a FAULT event is sent)
-    std::uint64_t states_out = 0;
-    std::uint64_t steps = 0; // integrated steps
-    std::uint64_t commands_in = 0;
-    std::uint64_t commands_ignored = 0; // other run, other step, idle vessel
-    std::uint64_t commands_nonfinite = 0; // rejected, never integrated
-    std::uint64_t waves_in = 0;
-    std::uint64_t waves_ignored = 0;
-    std::uint64_t waves_nonfinite = 0;
-    std::uint64_t rudder_clamped = 0;
-    std::uint64_t rpm_clamped = 0;
-    std::uint64_t stale_commands = 0; // real time: steps taken with rpm 0 (stale/lost)
-    std::uint64_t liveliness_lost = 0; // commander writers reported not alive
-    double wait_s = 0.0; // lockstep: wall time waiting for answers (s)
-    double max_wait_s = 0.0; // lockstep: longest single wait (s)
-};
+using plant_counters = protocol::plant_counters;
 
 class plant_node {
 public:
-    // Creates the participant, topics, readers and writers. Throws dds::error.
+    // Creates the participant, topics, readers and writers. Throws dds::error, and
+    // common::input_error for an unphysical ship.
     explicit plant_node(plant_options options);
     ~plant_node();
     plant_node(const plant_node&) = delete;
     plant_node& operator=(const plant_node&) = delete;
 
-    // Serves runs until stop() is called or the guard (see wake_guard()) is triggered by a
-    // shutdown signal. Throws dds::error on a DDS failure.
+    // Serves runs until stop() or the wake guard (a shutdown signal). Throws what went wrong.
     void run();
-    // Asks run() to return; callable from any thread.
     void stop();
-    // The guard condition that wakes run(): register it with dds::shutdown_signals::notify.
     const dds::guard_condition& wake_guard() const;
 
-    const plant_counters& counters() const;
+    // A copy taken under the node's lock.
+    plant_counters counters() const;
     std::string summary() const;
 
 private:

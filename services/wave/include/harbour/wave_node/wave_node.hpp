@@ -1,15 +1,17 @@
 #pragma once
-// The wave provider (DESIGN.md §2, §4, §6): on RunControl START with CONDITION_WAVES it builds the
-// run's wave model from RunControl.waves and seed, and answers every ShipState(k) of that run with
-// WaveForce(k): the mean drift force for the equations of motion and the first-order
+// The wave provider (docs/waves.md, docs/protocol.md): on RunControl START with CONDITION_WAVES it
+// builds the run's wave model from RunControl.waves and seed, and answers every ShipState(k) of
+// that run with WaveForce(k): the mean drift force for the equations of motion and the first-order
 // wave-frequency displacement the plant superposes on the pose it publishes. Calm runs get no
 // answers. Bad wave parameters end the run with a RunEvent FAULT naming the problem.
 //
 // The forces are evaluated at the maneuvering pose: the provider removes from the published
 // pose of ShipState(k) the displacement it sent with WaveForce(k−1) (which the plant superposed
-// on it), so the wave-frequency motion does not feed back into its own forcing.
+// on it), so the wave-frequency motion does not feed back into its own forcing. The logic is
+// protocol::wave_side's; this node moves its samples and announces its Presence (role wave).
 
 #include "harbour/dds/dds.hpp"
+#include "harbour/protocol/wave_run.hpp"
 #include "harbour/waves/hull.hpp"
 
 #include <cstdint>
@@ -28,16 +30,8 @@ struct wave_options {
     bool listener_dispatch = true;
 };
 
-struct wave_counters {
-    std::uint64_t runs_started = 0; // START in waves with a valid model
-    std::uint64_t runs_calm = 0; // START in calm water (nothing to answer)
-    std::uint64_t runs_rejected = 0; // START in waves with bad parameters (FAULT sent)
-    std::uint64_t states_in = 0;
-    std::uint64_t states_ignored = 0; // other run, other vessel, repeated or old step
-    std::uint64_t states_early = 0; // arrived before their START; answered once it came
-    std::uint64_t forces_out = 0;
-    std::uint64_t faults = 0; // evaluation failures (non-finite state): FAULT sent
-    double eval_s = 0.0; // wall time spent in the wave models (s)
+struct wave_counters : protocol::wave_counters {
+    double eval_s = 0.0; // wall time spent answering states (wave models included) (s)
 };
 
 class wave_node {
@@ -55,8 +49,8 @@ public:
     void stop();
     const dds::guard_condition& wake_guard() const;
 
-    // Read them after run() returned (the receive callback updates them meanwhile).
-    const wave_counters& counters() const;
+    // A copy taken under the node's lock.
+    wave_counters counters() const;
     std::string summary() const;
 
 private:
