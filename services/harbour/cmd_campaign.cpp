@@ -18,7 +18,6 @@
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
 #include "harbour/scenario/scenario.hpp"
-#include "harbour/wave_node/wave_message.hpp"
 
 #include <cxxopts.hpp>
 
@@ -65,6 +64,9 @@ struct campaign_options {
     std::uint64_t seed = 1;
     bool quiet_children = false;
     std::string pin = "auto";
+    int vessels = 1; // --vessels: runs spread over this many vessels in parallel
+    // --starts random:N[:SEED]: N starts drawn from the scenario's box instead of headings.
+    std::optional<harbour::scenario::start_spec> starts;
 };
 
 // "-90:90:15" (first:last:step, last included when hit) or "10,-20,35.5" (degrees).
@@ -113,9 +115,11 @@ struct run_row {
     harbour::cli::run_result run;
     harbour::scenario::condition condition = harbour::scenario::condition::calm;
     double heading_deg = 0;
+    harbour::dynamics::state initial{};
     std::optional<std::int64_t> steps; // from the log, after the logger flushed
     std::int64_t gaps = 0;
     bool logged = false;
+    std::optional<bool> complete; // the logger's verdict, from the log
 };
 
 campaign_options parse_options(int argc, char** argv)
@@ -149,7 +153,14 @@ campaign_options parse_options(int argc, char** argv)
         "seed of the runs (-; default: the scenario's)",
         cxxopts::value<std::string>())("log-level", "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("h,help", "this help");
+        "quiet", "do not re-print the children's output")("vessels",
+        "spread the runs over this many vessels running in parallel in one domain (1..64); a "
+        "run's log is the same whatever the number",
+        cxxopts::value<std::string>()->default_value("1"))("starts",
+        "random:N[:SEED]: N start states drawn from the scenario's [starts] box (default x, y "
+        "in [-10, 10] m, psi in [-90, 90] deg, u = 0) instead of its headings; SEED defaults to "
+        "the scenario's seed",
+        cxxopts::value<std::string>())("h,help", "this help");
     harbour::cli::add_pin_flag(opts);
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Starts harbour-logger, harbour-plant, harbour-pilot (and harbour-wave for "
@@ -186,7 +197,14 @@ campaign_options parse_options(int argc, char** argv)
             o.conditions.push_back(c);
         }
     }
-    if (args.count("headings")) {
+    o.vessels = static_cast<int>(
+        harbour::common::parse_integer(args["vessels"].as<std::string>(), "--vessels", 1, 64));
+    if (args.count("starts")) {
+        if (args.count("headings")) {
+            throw harbour::common::input_error("--starts and --headings: give one of them");
+        }
+        o.starts = harbour::scenario::parse_start_spec(args["starts"].as<std::string>());
+    } else if (args.count("headings")) {
         o.headings_deg = parse_headings(args["headings"].as<std::string>());
     } else {
         for (const auto c : o.conditions) {
@@ -263,25 +281,66 @@ campaign_options parse_options(int argc, char** argv)
     return o;
 }
 
-void print_table(const std::vector<run_row>& rows)
+void print_table(const std::vector<run_row>& rows, bool with_vessel)
 {
-    std::printf("\n%6s %-5s %9s  %-8s %9s %9s %9s %10s %7s %5s\n", "run", "cond", "heading",
+    std::printf("\n%6s %-5s %9s  %-8s %9s %9s %9s %10s %7s %5s", "run", "cond", "heading",
         "outcome", "sim_t_s", "err_x_m", "err_y_m", "err_psi_deg", "steps", "gaps");
+    std::printf(with_vessel ? " %-8s %s\n" : "\n", "complete", "vessel");
     for (const auto& row : rows) {
         const auto& r = row.run;
         const std::string steps = row.steps ? std::to_string(*row.steps) : "-";
         const std::string gaps = row.logged ? std::to_string(row.gaps) : "-";
         const char* cond = harbour::scenario::name_of(row.condition).data();
         if (r.outcome == "-" || std::isnan(r.t_s)) {
-            std::printf("%6u %-5s %9.1f  %-8s %9s %9s %9s %10s %7s %5s\n", r.run_id, cond,
+            std::printf("%6u %-5s %9.1f  %-8s %9s %9s %9s %10s %7s %5s", r.run_id, cond,
                 row.heading_deg, r.outcome.c_str(), "-", "-", "-", "-", steps.c_str(),
                 gaps.c_str());
         } else {
-            std::printf("%6u %-5s %9.1f  %-8s %9.1f %+9.3f %+9.3f %+10.3f %7s %5s\n", r.run_id,
-                cond, row.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
+            std::printf("%6u %-5s %9.1f  %-8s %9.1f %+9.3f %+9.3f %+10.3f %7s %5s", r.run_id, cond,
+                row.heading_deg, r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
                 r.err.psi_rad / deg, steps.c_str(), gaps.c_str());
         }
+        if (with_vessel) {
+            std::printf(" %-8s %s\n",
+                !row.complete       ? "-"
+                    : *row.complete ? "yes"
+                                    : "no",
+                r.vessel.c_str());
+        } else {
+            std::printf("\n");
+        }
     }
+}
+
+void print_progress(const run_row& row, bool random_start)
+{
+    const auto& r = row.run;
+    if (r.outcome == "-") {
+        return;
+    }
+    const char* cond = harbour::scenario::name_of(row.condition).data();
+    std::string from;
+    if (random_start) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "from (%+6.1f m, %+6.1f m, %+6.1f°, %.2f m/s)",
+            row.initial.x, row.initial.y, row.initial.psi / deg, row.initial.u);
+        from = buf;
+    } else {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "heading %+7.1f°", row.heading_deg);
+        from = buf;
+    }
+    if (std::isnan(r.t_s)) {
+        std::printf("run %u  %-5s %s: %s (%s)\n", r.run_id, cond, from.c_str(), r.outcome.c_str(),
+            r.reason.c_str());
+    } else {
+        std::printf("run %u  %-5s %s: %-7s t = %6.1f s  error x %+6.2f m  y %+6.2f m  ψ %+6.2f°  "
+                    "(%.2f s wall)%s%s%s\n",
+            r.run_id, cond, from.c_str(), r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m,
+            r.err.psi_rad / deg, r.wall_s, r.reason.empty() ? "" : "  ", r.reason.c_str(),
+            r.logged_complete == false ? ("  LOG INCOMPLETE: " + r.logged_detail).c_str() : "");
+    }
+    std::fflush(stdout);
 }
 
 int run_campaign(int argc, char** argv)
@@ -290,55 +349,46 @@ int run_campaign(int argc, char** argv)
     // A damaged --db is the user's to fix: say so before starting anything.
     const std::uint32_t next_run = harbour::cli::next_run_id(o.db);
 
-    // The runs: every condition in order, each with its headings.
-    std::vector<std::pair<harbour::scenario::condition, double>> plan;
+    // The runs: every condition in order, each with its headings or its random starts.
+    std::vector<run_row> rows;
+    const auto add = [&](harbour::scenario::condition c, const harbour::dynamics::state& s) {
+        run_row row;
+        row.condition = c;
+        row.initial = s;
+        row.heading_deg = s.psi / deg;
+        rows.push_back(row);
+    };
     for (const auto c : o.conditions) {
-        if (!o.headings_deg.empty()) {
+        if (o.starts) {
+            const std::uint64_t seed = o.starts->seed_given ? o.starts->seed : o.seed;
+            for (const auto& s :
+                harbour::scenario::draw_starts(o.sc.starts, o.starts->count, seed)) {
+                add(c, s);
+            }
+        } else if (!o.headings_deg.empty()) {
             for (const double h : o.headings_deg) {
-                plan.emplace_back(c, h);
+                add(c, harbour::dynamics::state{o.sc.x0_m, o.sc.y0_m, h * deg, o.sc.u0_mps, 0, 0});
             }
         } else {
             for (const double h_rad : o.sc.headings(c)) {
-                plan.emplace_back(c, h_rad / deg);
+                // Through degrees and back, as campaigns always have: the same bits as before.
+                const double h_deg = h_rad / deg;
+                add(c,
+                    harbour::dynamics::state{o.sc.x0_m, o.sc.y0_m, h_deg * deg, o.sc.u0_mps, 0, 0});
             }
         }
     }
-    harbour::cli::session_options so;
-    so.domain = o.domain;
-    so.vessel = o.vessel;
-    so.db = o.db;
-    so.log_level = o.log_level;
-    so.config = o.config;
-    so.quiet_children = o.quiet_children;
-    so.pin = o.pin;
-    so.with_waves
-        = std::find(o.conditions.begin(), o.conditions.end(), harbour::scenario::condition::waves)
-        != o.conditions.end();
-    harbour::cli::cosim_session session(so);
-    std::fprintf(stdout, "campaign: %zu runs (%s), %s, domain %d, log %s (from run %u); %s\n",
-        plan.size(), o.sc.name.c_str(),
-        o.realtime ? ("realtime ×" + std::to_string(o.warp)).c_str() : "lockstep",
-        session.options().domain, o.db.c_str(), next_run, session.describe_children().c_str());
-    std::fflush(stdout);
-
-    const auto t_runs = steady::now();
-    std::vector<run_row> results;
-    for (std::size_t i = 0; i < plan.size(); ++i) {
-        run_row row;
-        row.condition = plan[i].first;
-        row.heading_deg = plan[i].second;
+    std::vector<harbour::cli::run_spec> specs;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
         harbour::cli::run_spec spec;
         spec.run_id = next_run + static_cast<std::uint32_t>(i);
-        spec.condition = row.condition;
-        spec.initial.x = o.sc.x0_m;
-        spec.initial.y = o.sc.y0_m;
-        spec.initial.u = o.sc.u0_mps;
-        spec.initial.psi = row.heading_deg * deg;
+        spec.condition = rows[i].condition;
+        spec.initial = rows[i].initial;
         // The scenario's berth with the condition's tolerance (paper: 5 % calm, 10 % waves).
         spec.goal.x_m = o.sc.goal.x_m;
         spec.goal.y_m = o.sc.goal.y_m;
         spec.goal.psi_rad = o.sc.goal.psi_rad;
-        spec.goal.tolerance = o.sc.tolerance(row.condition);
+        spec.goal.tolerance = o.sc.tolerance(rows[i].condition);
         spec.waves = o.sc.waves;
         spec.seed = o.seed;
         spec.dt_s = o.sc.dt_s;
@@ -348,63 +398,87 @@ int run_campaign(int argc, char** argv)
         spec.time_limit_s = o.time_limit_s;
         spec.step_timeout_s = o.step_timeout_s;
         spec.run_timeout_s = o.run_timeout_s;
-        row.run = session.run(spec);
-        row.run.run_id = spec.run_id;
-        results.push_back(row);
-        const auto& r = row.run;
-        if (r.outcome == "-") {
-            continue;
-        }
-        if (std::isnan(r.t_s)) {
-            std::printf("run %u  %-5s heading %+7.1f°: %s (%s)\n", r.run_id,
-                harbour::scenario::name_of(row.condition).data(), row.heading_deg,
-                r.outcome.c_str(), r.reason.c_str());
-        } else {
-            std::printf("run %u  %-5s heading %+7.1f°: %-7s t = %6.1f s  error x %+6.2f m  y "
-                        "%+6.2f m  ψ %+6.2f°  (%.2f s wall)%s%s\n",
-                r.run_id, harbour::scenario::name_of(row.condition).data(), row.heading_deg,
-                r.outcome.c_str(), r.t_s, r.err.x_m, r.err.y_m, r.err.psi_rad / deg, r.wall_s,
-                r.reason.empty() ? "" : "  ", r.reason.c_str());
-        }
-        std::fflush(stdout);
+        specs.push_back(spec);
+    }
+    harbour::cli::session_options so;
+    so.domain = o.domain;
+    so.vessel = o.vessel;
+    so.vessels = o.vessels;
+    so.db = o.db;
+    so.log_level = o.log_level;
+    so.config = o.config;
+    so.quiet_children = o.quiet_children;
+    so.pin = o.pin;
+    so.with_waves
+        = std::find(o.conditions.begin(), o.conditions.end(), harbour::scenario::condition::waves)
+        != o.conditions.end();
+    harbour::cli::cosim_session session(so);
+    std::fprintf(stdout, "campaign: %zu runs (%s), %s, domain %d%s, log %s (from run %u); %s\n",
+        rows.size(), o.sc.name.c_str(),
+        o.realtime ? ("realtime ×" + std::to_string(o.warp)).c_str() : "lockstep",
+        session.options().domain,
+        o.vessels > 1 ? (", " + std::to_string(o.vessels) + " vessels").c_str() : "", o.db.c_str(),
+        next_run, session.describe_children().c_str());
+    std::fflush(stdout);
+
+    const auto t_runs = steady::now();
+    const bool random_start = o.starts.has_value();
+    const auto results
+        = session.run_all(specs, [&](std::size_t i, const harbour::cli::run_result& r) {
+              rows[i].run = r;
+              print_progress(rows[i], random_start);
+          });
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        rows[i].run = results[i];
     }
     const double runs_s = std::chrono::duration<double>(steady::now() - t_runs).count();
     const std::string stop_reason = session.stop_reason();
     bool log_ok = session.stop();
 
     // The log is the record: check every run is in it, complete.
+    std::size_t incomplete = 0;
     try {
         const harbour::logstore::reader log(o.db);
-        for (auto& row : results) {
-            if (const auto logged = log.run(row.run.run_id)) {
-                row.logged = true;
-                row.steps = logged->steps;
-                row.gaps = logged->gaps;
-                if (row.run.outcome != "-" && row.gaps > 0) {
-                    log_ok = false;
-                }
-            } else if (row.run.outcome != "-") {
+        for (auto& row : rows) {
+            if (row.run.outcome == "-") {
+                continue;
+            }
+            const auto logged = log.run(row.run.vessel, row.run.run_id);
+            if (!logged) {
                 log_ok = false;
+                ++incomplete;
+                continue;
+            }
+            row.logged = true;
+            row.steps = logged->steps;
+            row.gaps = logged->gaps;
+            row.complete = logged->complete;
+            if (row.gaps > 0 || logged->complete != true) {
+                log_ok = false;
+                ++incomplete;
             }
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "harbour campaign: cannot read the log back: %s\n", e.what());
         log_ok = false;
     }
-    print_table(results);
+    print_table(rows, o.vessels > 1);
     std::size_t docked = 0;
-    for (const auto& row : results) {
+    for (const auto& row : rows) {
         docked += row.run.outcome == "DOCKED" ? 1 : 0;
     }
     std::printf("\n%zu of %zu docked; discovery %.2f s, runs %.2f s wall; log %s%s\n", docked,
-        results.size(), session.discovery_seconds(), runs_s, o.db.c_str(),
-        log_ok ? "" : " (INCOMPLETE: see gaps/steps)");
+        rows.size(), session.discovery_seconds(), runs_s, o.db.c_str(),
+        log_ok ? ""
+               : (" (INCOMPLETE: " + std::to_string(incomplete)
+                   + " runs not logged complete; see steps/gaps)")
+                     .c_str());
     if (!stop_reason.empty()) {
         std::printf("campaign stopped early: %s\n", stop_reason.c_str());
     }
     std::fflush(stdout);
-    return docked == results.size() && log_ok ? harbour::common::exit_ok
-                                              : harbour::common::exit_failure;
+    return docked == rows.size() && log_ok ? harbour::common::exit_ok
+                                           : harbour::common::exit_failure;
 }
 
 const harbour::cli::registrar reg("campaign",

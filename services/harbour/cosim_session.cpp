@@ -1,23 +1,23 @@
-// The CLI's co-simulation session (cosim_session.hpp): children, discovery, one run at a time.
+// The CLI's co-simulation session (cosim_session.hpp): children, their Presence, the runs.
 
 #include "cosim_session.hpp"
 
 #include "command.hpp"
+#include "harbour/client/client_node.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/config/ship_file.hpp"
-#include "harbour/dds/dds.hpp"
+#include "harbour/dds/signals.hpp"
 #include "harbour/launch/placement.hpp"
+#include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
-#include "harbour/wave_node/wave_message.hpp"
 
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <string>
-#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -29,192 +29,13 @@ namespace fs = std::filesystem;
 using steady = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-std::atomic<int> interrupted{0};
-extern "C" void on_interrupt(int sig)
-{
-    interrupted.store(sig);
-}
-
-// SIGINT/SIGTERM only set a flag that every wait of the session checks.
-class interrupt_handlers {
-public:
-    interrupt_handlers()
-    {
-        struct sigaction sa { };
-        sa.sa_handler = on_interrupt;
-        sigemptyset(&sa.sa_mask);
-        ::sigaction(SIGINT, &sa, &old_int_);
-        ::sigaction(SIGTERM, &sa, &old_term_);
-    }
-    ~interrupt_handlers()
-    {
-        ::sigaction(SIGINT, &old_int_, nullptr);
-        ::sigaction(SIGTERM, &old_term_, nullptr);
-    }
-    interrupt_handlers(const interrupt_handlers&) = delete;
-    interrupt_handlers& operator=(const interrupt_handlers&) = delete;
-
-private:
-    struct sigaction old_int_ { };
-    struct sigaction old_term_ { };
-};
-
-// The CLI's side of the run protocol: DockingGoal and RunControl out, RunEvent in.
-class bus {
-public:
-    explicit bus(int domain)
-        : pp_(static_cast<dds_domainid_t>(domain))
-        , t_goal_(pp_)
-        , t_control_(pp_)
-        , t_event_(pp_)
-        , w_goal_(pp_, t_goal_, dds::qos::latched())
-        , w_control_(pp_, t_control_, dds::qos::latched())
-        , r_event_(pp_, t_event_, dds::qos::events())
-        , c_event_(r_event_)
-        , ws_(pp_)
-    {
-        ws_.attach(c_event_, 1);
-    }
-
-    // Every endpoint the session talks to is matched: plant and logger read RunControl,
-    // commander and logger read DockingGoal, plant and commander write RunEvents. In waves the
-    // wave provider reads RunControl and writes RunEvents as well. Without the logger: all but
-    // the logger's readers.
-    bool discovered(bool with_waves, bool with_logger) const
-    {
-        const std::uint32_t n = (with_waves ? 2 : 1) + (with_logger ? 1 : 0);
-        return w_control_.publication_matched().current_count >= n
-            && w_goal_.publication_matched().current_count >= (with_logger ? 2u : 1u)
-            && r_event_.subscription_matched().current_count >= (with_waves ? 3u : 2u);
-    }
-
-    void start(const run_spec& s, const std::string& vessel, const std::string& commander,
-        const waves::hull_box& hull)
-    {
-        harbour_msg_DockingGoal g{};
-        dds::set_string(g.vessel_id, vessel);
-        g.run_id = s.run_id;
-        g.x = s.goal.x_m;
-        g.y = s.goal.y_m;
-        g.psi = s.goal.psi_rad;
-        g.tolerance = s.goal.tolerance;
-        w_goal_.write(g);
-
-        harbour_msg_RunControl c{};
-        dds::set_string(c.vessel_id, vessel);
-        c.run_id = s.run_id;
-        c.action = harbour_msg_ACTION_START;
-        c.x0 = s.initial.x;
-        c.y0 = s.initial.y;
-        c.psi0 = s.initial.psi;
-        c.u0 = s.initial.u;
-        c.v0 = s.initial.v;
-        c.r0 = s.initial.r;
-        if (s.condition == scenario::condition::waves) {
-            c.condition = harbour_msg_CONDITION_WAVES;
-            wave_node::to_message(s.waves, hull, c.waves);
-        } else {
-            c.condition = harbour_msg_CONDITION_CALM;
-            dds::set_string(c.waves.model, "calm");
-        }
-        c.seed = s.seed;
-        c.dt = s.dt_s;
-        c.substeps = static_cast<std::uint32_t>(s.substeps);
-        c.mode = s.realtime ? harbour_msg_MODE_REALTIME : harbour_msg_MODE_LOCKSTEP;
-        c.warp = s.warp;
-        c.time_limit_s = s.time_limit_s;
-        c.step_timeout_s = s.step_timeout_s;
-        dds::set_string(c.commander, commander);
-        w_control_.write(c);
-    }
-
-    void stop(std::uint32_t run_id, const std::string& vessel)
-    {
-        harbour_msg_RunControl c{};
-        dds::set_string(c.vessel_id, vessel);
-        c.run_id = run_id;
-        c.action = harbour_msg_ACTION_STOP;
-        c.dt = 0.1;
-        c.substeps = 10;
-        c.warp = 1.0;
-        w_control_.write(c);
-    }
-
-    // Waits up to `timeout` for RunEvents; returns the first terminal one of (vessel, run_id).
-    std::optional<harbour_msg_RunEvent> wait_terminal(
-        const std::string& vessel, std::uint32_t run_id, std::chrono::nanoseconds timeout)
-    {
-        ws_.wait(timeout);
-        std::optional<harbour_msg_RunEvent> found;
-        r_event_.take_each([&](const harbour_msg_RunEvent& e, const dds_sample_info_t&) {
-            if (!found && e.run_id == run_id && dds::get_string(e.vessel_id) == vessel
-                && e.kind != harbour_msg_EVENT_STARTED) {
-                found = e;
-            }
-        });
-        return found;
-    }
-
-private:
-    dds::participant pp_;
-    dds::topic<harbour_msg_DockingGoal> t_goal_;
-    dds::topic<harbour_msg_RunControl> t_control_;
-    dds::topic<harbour_msg_RunEvent> t_event_;
-    dds::writer<harbour_msg_DockingGoal> w_goal_;
-    dds::writer<harbour_msg_RunControl> w_control_;
-    dds::reader<harbour_msg_RunEvent> r_event_;
-    dds::read_condition c_event_;
-    dds::waitset ws_;
-};
-
-// Which child died, if any, as "plant (killed by SIGKILL)".
-std::string dead_child(launch::process_group& g)
-{
-    if (auto* p = g.first_exited()) {
-        return p->name() + " (" + p->exit_status()->describe() + ")";
-    }
-    return {};
-}
-
-// Polls the log (read-only; WAL lets us read while the logger writes) until `run_id` has state
-// `last_step` committed, `timeout` passes without the committed step advancing, or the logger is
-// gone. Progress restarts the clock: a logger behind on a loaded machine (it runs niced) is slow,
-// not lost.
-bool wait_logged(const std::string& db, std::uint32_t run_id, std::int64_t last_step,
-    std::chrono::milliseconds timeout, launch::process& logger)
-{
-    auto deadline = steady::now() + timeout;
-    std::optional<logstore::reader> log;
-    std::optional<std::int64_t> seen;
-    for (;;) {
-        try {
-            if (!log) {
-                log.emplace(db);
-            }
-            const auto got = log->last_state_step(run_id);
-            if (got && *got >= last_step) {
-                return true;
-            }
-            if (got && (!seen || *got > *seen)) {
-                seen = got;
-                deadline = steady::now() + timeout;
-            }
-        } catch (const logstore::bad_database&) {
-            // The logger creates the file and its schema on start; not there yet.
-            log.reset();
-        }
-        if (steady::now() >= deadline || !logger.running()) {
-            return false;
-        }
-        std::this_thread::sleep_for(2ms);
-    }
-}
+constexpr auto announce_timeout = 15s;
 
 } // namespace
 
 int interrupted_signal()
 {
-    return interrupted.load();
+    return dds::shutdown_signals::requested() ? dds::shutdown_signals::signal_number() : 0;
 }
 
 std::uint32_t next_run_id(const std::string& db)
@@ -226,21 +47,88 @@ std::uint32_t next_run_id(const std::string& db)
     return static_cast<std::uint32_t>(existing.max_run_id() + 1);
 }
 
+std::vector<std::string> vessel_ids(const std::string& vessel, int count)
+{
+    if (count <= 1) {
+        return {vessel};
+    }
+    std::string base = vessel;
+    while (!base.empty() && base.back() >= '0' && base.back() <= '9') {
+        base.pop_back();
+    }
+    std::vector<std::string> out;
+    for (int i = 1; i <= count; ++i) {
+        out.push_back(base + std::to_string(i));
+    }
+    return out;
+}
+
 struct cosim_session::impl {
     session_options o;
-    interrupt_handlers handlers;
+    std::unique_ptr<dds::shutdown_signals> signals;
     waves::hull_box hull;
+    std::unique_ptr<client::client_node> client;
     launch::process_group children;
     launch::process* logger = nullptr;
     launch::process* plant = nullptr;
     launch::process* commander = nullptr;
     launch::process* wave = nullptr;
-    std::unique_ptr<bus> b;
+    launch::cpu_placement placement;
     double discovery_s = 0.0;
     std::string stop_reason;
     bool stopped = false;
     bool logger_ok = false;
-    launch::cpu_placement placement;
+    // A child that exited while the session waited for announcements (the exit watcher's
+    // thread writes it).
+    std::mutex dead_mutex;
+    std::string dead;
+
+    ~impl()
+    {
+        if (signals && client) {
+            signals->forget(client->node().wake_guard());
+        }
+    }
+
+    // Runs the client's loop until every named process has announced itself; throws when one
+    // exits first, a signal comes, or announce_timeout passes.
+    void await_presence(const std::vector<std::string>& names)
+    {
+        const auto all_there = [&] {
+            for (const auto& name : names) {
+                bool found = false;
+                for (const auto& p : client->presence().peers().peers()) {
+                    found = found || p.name == name;
+                }
+                if (!found) {
+                    return false;
+                }
+            }
+            return true;
+        };
+        const auto deadline = steady::now() + announce_timeout;
+        const auto exited = [&] {
+            std::lock_guard lock(dead_mutex);
+            return dead;
+        };
+        while (!client->pump_until(
+            [&] { return all_there() || !exited().empty(); }, deadline - steady::now())) {
+            if (interrupted_signal() != 0) {
+                throw std::runtime_error("interrupted");
+            }
+            if (steady::now() >= deadline) {
+                std::string list;
+                for (const auto& n : names) {
+                    list += (list.empty() ? "" : ", ") + n;
+                }
+                throw std::runtime_error(
+                    list + " not all there within 15 s on domain " + std::to_string(o.domain));
+            }
+        }
+        if (const auto d = exited(); !d.empty()) {
+            throw std::runtime_error(d + " exited before it was ready");
+        }
+    }
 };
 
 cosim_session::cosim_session(session_options options)
@@ -258,6 +146,9 @@ cosim_session::cosim_session(session_options options)
     if (o.commander == "controller" && o.model.empty()) {
         throw common::input_error("the controller needs a model file");
     }
+    if (o.vessels < 1) {
+        throw common::input_error("--vessels: must be at least 1");
+    }
     const std::string bin = executable_dir();
     const auto ship = o.config.empty() ? dynamics::ship_params{} : config::load_ship_file(o.config);
     // The wave parameters travel with λ in metres, which needs the ship's length.
@@ -265,8 +156,25 @@ cosim_session::cosim_session(session_options options)
 
     const std::string dds_config = config::find_share_file("dds/cyclonedds-loopback.xml", bin);
     const std::string uri = "file://" + dds_config;
-    // Our own participant reads the same variable as the children.
-    ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+
+    s.signals = std::make_unique<dds::shutdown_signals>();
+    client::client_options co;
+    co.domain = static_cast<dds_domainid_t>(o.domain);
+    co.name = "campaign";
+    co.dds_config = uri; // our own participant: pinned to loopback without touching our env
+    s.client = std::make_unique<client::client_node>(co);
+    s.signals->notify(s.client->node().wake_guard());
+    s.client->start();
+    // Children's exits reach the client's loop as events (their pidfds, watched on a thread).
+    s.children.on_exit([&s](const std::string& name, const launch::exit_info& how) {
+        {
+            std::lock_guard lock(s.dead_mutex);
+            if (s.dead.empty()) {
+                s.dead = name + " (" + how.describe() + ")";
+            }
+        }
+        s.client->process_exited(name, how.describe(), name == "plant", name == "logger");
+    });
 
     launch::line_sink sink;
     if (!o.quiet_children) {
@@ -278,9 +186,12 @@ cosim_session::cosim_session(session_options options)
     }
     const std::vector<std::pair<std::string, std::string>> env = {{"CYCLONEDDS_URI", uri}};
     const std::string domain = std::to_string(o.domain);
+    // With several vessels every child serves them all (no --vessel filter).
     auto common_args = [&](std::vector<std::string> extra) {
-        std::vector<std::string> a
-            = {"--domain", domain, "--vessel", o.vessel, "--log-level", o.log_level};
+        std::vector<std::string> a = {"--domain", domain, "--log-level", o.log_level};
+        if (o.vessels == 1) {
+            a.insert(a.end(), {"--vessel", o.vessel});
+        }
         if (!o.config.empty()) {
             a.insert(a.end(), {"--config", o.config});
         }
@@ -296,10 +207,10 @@ cosim_session::cosim_session(session_options options)
         p.cpus = on;
         return p;
     };
+    const auto t_start = steady::now();
+    // Every lockstep run waits until the logger hears it whole (the plant's readiness check).
     s.plant = &s.children.start(
-        spec("plant", "harbour-plant",
-            common_args({"--min-state-readers", o.with_waves ? "3" : "2"}), cpus.plant),
-        sink);
+        spec("plant", "harbour-plant", common_args({"--wait-for", "logger"}), cpus.plant), sink);
     if (o.commander == "pilot") {
         s.commander = &s.children.start(
             spec("pilot", "harbour-pilot", common_args({}), cpus.commander), sink);
@@ -311,51 +222,28 @@ cosim_session::cosim_session(session_options options)
     if (o.with_waves) {
         s.wave = &s.children.start(spec("wave", "harbour-wave", common_args({}), cpus.wave), sink);
     }
-    s.b = std::make_unique<bus>(o.domain);
-    const auto t_start = steady::now();
-    const auto deadline = t_start + 15s;
-    auto await_discovery = [&](bool with_logger, const std::string& who) {
-        while (!s.b->discovered(o.with_waves, with_logger)) {
-            if (const auto dead = dead_child(s.children); !dead.empty()) {
-                throw std::runtime_error(dead + " exited before discovery");
-            }
-            if (interrupted.load() != 0) {
-                throw std::runtime_error("interrupted");
-            }
-            if (steady::now() >= deadline) {
-                throw std::runtime_error(
-                    who + " not all discovered within 15 s on domain " + domain);
-            }
-            std::this_thread::sleep_for(5ms);
-        }
-    };
-    const std::string peers
-        = "plant, " + o.commander + (o.with_waves ? ", wave provider" : std::string());
-    await_discovery(false, peers);
-    // Our endpoints see them; give them a moment to match each other before the logger comes.
-    std::this_thread::sleep_for(100ms);
+    std::vector<std::string> names = {"plant", o.commander};
+    if (o.with_waves) {
+        names.push_back("wave");
+    }
+    s.await_presence(names);
 
-    // The logger last. Cyclone sends a sample to its matched readers in the order they were
-    // matched, so a logger that appears after plant, commander and wave provider have matched
-    // each other gets its copy of every ShipState, ShipCommand and WaveForce after the copies on
-    // the step's critical path (bench/cosim measured lockstep ~1.5x faster than logger-first).
-    // Nothing is lost: the plant publishes step 0 only once its ShipState has two readers
-    // (commander and logger, three with the wave provider), and the wait below covers the
-    // logger's other readers.
+    // The logger last, once the others exist. Cyclone sends a sample to its readers one after
+    // the other in the order of their ports, and a participant that starts later takes a higher
+    // one: the logger's copy of every ShipState, ShipCommand and WaveForce then goes after the
+    // copies the next step waits for (bench/cosim measured the lockstep ~1.5x faster than with
+    // the logger first).
     //
     // It also runs at nice 10 and takes from its readers every 5 ms rather than at every sample:
     // on two cores its wake-ups otherwise take turns from the plant, commander and wave provider
-    // while the step waits on them (docs/benchmarks.md, "Waves campaign against calm campaign").
-    // Its readers keep every sample (reliable, KEEP_ALL); a logger that falls behind makes the
-    // writers wait (Cyclone's writer history watermarks), it never drops a sample.
+    // while the step waits on them. Its readers keep every sample (reliable, KEEP_ALL); a logger
+    // that falls behind makes the writers wait, it never drops a sample.
     auto logger_spec = spec(
         "logger", "harbour-logger", common_args({"--db", o.db, "--drain-ms", "5"}), cpus.logger);
     logger_spec.nice = 10;
     s.logger = &s.children.start(std::move(logger_spec), sink);
-    await_discovery(true, peers + " and logger");
-    // Our endpoints see everyone; give the children a moment to finish matching each other
-    // (the logger's ShipCommand reader with the commander's writer is invisible from here).
-    std::this_thread::sleep_for(300ms);
+    names.push_back("logger");
+    s.await_presence(names);
     s.discovery_s = std::chrono::duration<double>(steady::now() - t_start).count();
 }
 
@@ -404,83 +292,55 @@ std::string cosim_session::describe_children() const
     return out;
 }
 
-run_result cosim_session::run(const run_spec& spec)
+std::vector<run_result> cosim_session::run_all(const std::vector<run_spec>& runs,
+    const std::function<void(std::size_t, const run_result&)>& progress)
 {
     auto& s = *impl_;
-    run_result r;
-    r.run_id = spec.run_id;
     if (!s.stop_reason.empty() || s.stopped) {
-        return r;
+        std::vector<run_result> none(runs.size());
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+            none[i].run_id = runs[i].run_id;
+        }
+        return none;
     }
-    const auto t0 = steady::now();
-    s.b->start(spec, s.o.vessel, s.o.commander, s.hull);
-    const auto deadline = t0
-        + std::chrono::duration_cast<steady::duration>(
-            std::chrono::duration<double>(spec.run_timeout_s));
-    std::optional<harbour_msg_RunEvent> e;
-    // A child found dead is given the plant's step timeout to have the run end properly (a
-    // silent commander is the plant's to report, with its reason).
-    std::optional<steady::time_point> dead_since;
-    std::string why;
-    while (!e) {
-        e = s.b->wait_terminal(s.o.vessel, spec.run_id, 50ms);
-        if (e) {
-            break;
-        }
-        const auto now = steady::now();
-        if (interrupted.load() != 0) {
-            why = "interrupted by signal " + std::to_string(interrupted.load());
-            break;
-        }
-        if (const auto dead = dead_child(s.children); !dead.empty()) {
-            if (!dead_since) {
-                dead_since = now;
-            }
-            if (!s.plant->running()
-                || now - *dead_since > std::chrono::duration<double>(spec.step_timeout_s + 3.0)) {
-                why = dead + " exited";
-                break;
-            }
-        }
-        if (now >= deadline) {
-            why = "no terminal RunEvent within " + std::to_string(spec.run_timeout_s)
-                + " s of wall time";
-            break;
-        }
+    std::vector<protocol::planned_run> plan;
+    plan.reserve(runs.size());
+    for (const auto& r : runs) {
+        protocol::planned_run p;
+        auto& c = p.control;
+        c.run_id = r.run_id;
+        c.action = protocol::run_action::start;
+        c.initial = r.initial;
+        c.condition = r.condition == scenario::condition::waves ? protocol::sea_condition::waves
+                                                                : protocol::sea_condition::calm;
+        c.waves = r.waves;
+        // λ resolved to metres with this session's ship, so the provider needs no ship length.
+        c.waves.wavelength_m = waves::wavelength_of(r.waves, s.hull);
+        c.seed = r.seed;
+        c.dt_s = r.dt_s;
+        c.substeps = r.substeps;
+        c.mode = r.realtime ? protocol::step_mode::realtime : protocol::step_mode::lockstep;
+        c.warp = r.warp;
+        c.time_limit_s = r.time_limit_s;
+        c.step_timeout_s = r.step_timeout_s;
+        c.commander = s.o.commander;
+        p.goal = r.goal;
+        p.run_timeout_s = r.run_timeout_s;
+        plan.push_back(std::move(p));
     }
-    if (e) {
-        // The run is over only once its log is: wait until the logger has committed the last
-        // state (k+1 when a commander ended it at k, k when the plant did). This also keeps the
-        // next START from overtaking the end of this run at the plant.
-        const bool by_commander = std::string_view(dds::get_string(e->origin)) != "plant";
-        const std::int64_t last = e->step + (by_commander && e->step >= 0 ? 1 : 0);
-        if (!wait_logged(s.o.db, spec.run_id, last, 3s, *s.logger)) {
-            std::fprintf(stderr,
-                "harbour: run %u: the logger has not committed state %lld (no progress for 3 s)\n",
-                spec.run_id, static_cast<long long>(last));
-        }
-        r.ended_by_event = true;
-        r.outcome = dds::event_kind_name(e->kind);
-        r.origin = std::string(dds::get_string(e->origin));
-        r.reason = std::string(dds::get_string(e->reason));
-        r.step = e->step;
-        r.t_s = e->t;
-        r.final_state = dynamics::state{e->x, e->y, e->psi, e->u, e->v, e->r};
-        r.err = guidance::error_to(r.final_state, spec.goal);
-        if (!s.commander->running() && r.outcome != "DOCKED") {
-            s.stop_reason = s.commander->name() + " " + s.commander->exit_status()->describe();
-        } else if (const auto dead = dead_child(s.children); !dead.empty()) {
-            s.stop_reason = dead + " exited";
-        }
-    } else {
-        r.outcome = "ABORTED";
-        r.origin = "campaign";
-        r.reason = "campaign: " + why;
-        s.stop_reason = why;
-        s.b->stop(spec.run_id, s.o.vessel);
-    }
-    r.wall_s = std::chrono::duration<double>(steady::now() - t0).count();
-    return r;
+    protocol::client_settings cs;
+    cs.origin = "campaign";
+    cs.vessels = vessel_ids(s.o.vessel, s.o.vessels);
+    cs.expect_logged = true;
+    auto results = s.client->run_plan(cs, std::move(plan), progress);
+    s.stop_reason = s.client->stop_reason();
+    return results;
+}
+
+run_result cosim_session::run(const run_spec& spec)
+{
+    auto results = run_all({spec});
+    return results.front();
 }
 
 bool cosim_session::stop()
@@ -490,13 +350,18 @@ bool cosim_session::stop()
         return s.logger_ok;
     }
     s.stopped = true;
-    // Commander and plant first (nothing new is produced), then the logger: SIGTERM makes it
-    // take what is left and commit.
-    s.commander->stop(3s);
-    if (s.wave != nullptr) {
-        s.wave->stop(3s);
+    // Commander, wave provider and plant together (nothing new is produced), then the logger:
+    // SIGTERM makes it take what is left and commit.
+    for (auto* p : {s.commander, s.wave, s.plant}) {
+        if (p != nullptr) {
+            p->signal(SIGTERM);
+        }
     }
-    s.plant->stop(3s);
+    for (auto* p : {s.commander, s.wave, s.plant}) {
+        if (p != nullptr) {
+            p->stop(3s);
+        }
+    }
     const auto logger_exit = s.logger->stop(10s);
     if (!logger_exit.success()) {
         std::fprintf(stderr, "harbour: logger %s\n", logger_exit.describe().c_str());

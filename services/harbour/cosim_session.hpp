@@ -1,19 +1,20 @@
 #pragma once
-// One co-simulation session of the CLI: the child processes (logger, plant, a commander, and the
-// wave provider when waves are on) on the loopback Cyclone config and a private domain, and the
-// CLI's side of the run protocol (DockingGoal + RunControl out, RunEvent in). `harbour campaign`,
-// `harbour predict` and `harbour demo` all drive their runs through it, one run at a time.
-// A dead child never hangs it: every wait has a wall-clock deadline and checks the children.
+// One co-simulation session of the CLI: the child processes (plant, a commander, the wave
+// provider when waves are on, and the logger) on the loopback Cyclone config and a private domain,
+// and the CLI's side of the run protocol (services/client: DockingGoal + RunControl out, RunEvent
+// in). `harbour campaign` and `harbour predict` drive their runs through it, over one vessel or
+// several in parallel. Nothing is waited for with a sleep: children are watched through their
+// pidfds, peers through their Presence, runs through their events.
 
 #include "harbour/dynamics/ship.hpp"
 #include "harbour/guidance/docking.hpp"
-#include "harbour/launch/process.hpp"
+#include "harbour/protocol/run_client.hpp"
 #include "harbour/scenario/scenario.hpp"
 #include "harbour/waves/hull.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,8 @@ namespace harbour::cli {
 
 struct session_options {
     int domain = -1; // DDS domain id; < 0: 110 + pid % 100
-    std::string vessel = "boat1";
+    std::string vessel = "boat1"; // the vessel id (the first of several with vessels > 1)
+    int vessels = 1; // how many vessels run in parallel
     std::string db; // log database (absolute path)
     std::string log_level = "warn"; // children's log level
     std::string config; // ship file for plant and commander ("" = built-in)
@@ -35,6 +37,10 @@ struct session_options {
     // CPUs (launch::place_cosim), "off" leaves them to the scheduler.
     std::string pin = "auto";
 };
+
+// The vessel ids of a session: `vessel` alone, or for K > 1 its name without trailing digits
+// followed by 1..K ("boat1" → boat1, boat2, …).
+std::vector<std::string> vessel_ids(const std::string& vessel, int count);
 
 // One run: where it starts, where it is going, under which settings.
 struct run_spec {
@@ -53,23 +59,13 @@ struct run_spec {
     double run_timeout_s = 120.0; // wall time before the session gives up on the run
 };
 
-struct run_result {
-    std::uint32_t run_id = 0;
-    std::string outcome = "-"; // DOCKED, TIMEOUT, ABORTED, FAULT, STOPPED; "-" never ran
-    std::string origin; // who ended it ("plant", "pilot", "controller", "campaign")
-    std::string reason;
-    std::int64_t step = -1; // step of the terminal event
-    double t_s = 0.0 / 0.0; // sim time of the terminal event (s); NaN: none
-    dynamics::state final_state{};
-    guidance::docking_error err{};
-    double wall_s = 0.0;
-    bool ended_by_event = false;
-};
+using run_result = protocol::run_result;
 
 class cosim_session {
 public:
-    // Starts the children and waits until they are all discovered. Throws std::runtime_error if
-    // a child dies first or discovery takes over 15 s; common::input_error for a missing binary.
+    // Starts the children and waits until they have announced themselves. Throws
+    // std::runtime_error if a child dies first or they are not all there within 15 s,
+    // common::input_error for a missing binary or a bad option.
     explicit cosim_session(session_options options);
     ~cosim_session(); // stops whatever is still running
     cosim_session(const cosim_session&) = delete;
@@ -77,16 +73,19 @@ public:
 
     const session_options& options() const;
     double discovery_seconds() const;
-    // "logger pid 1, plant pid 2, pilot pid 3"
+    // "plant pid 1 cpu 0, pilot pid 2 cpu 0, logger pid 3 cpu 1"
     std::string describe_children() const;
 
-    // Runs one run to its end and waits until the logger has committed its last state. When the
-    // session cannot go on (a child died, a signal, a run that never ended), the run's result
-    // says so and stop_reason() becomes non-empty; later runs are refused with outcome "-".
+    // Runs the runs over the session's vessels, every one to its end and the logger's verdict;
+    // `progress` is called for each in plan order as soon as it and those before it are done.
+    // When the session cannot go on (a child died, a signal, a run that never ended), the
+    // results say so and stop_reason() becomes non-empty; runs not started have outcome "-".
+    std::vector<run_result> run_all(const std::vector<run_spec>& runs,
+        const std::function<void(std::size_t, const run_result&)>& progress = {});
     run_result run(const run_spec& spec);
     const std::string& stop_reason() const;
 
-    // Stops commander, wave provider, plant, then the logger (which commits what is left).
+    // Stops commander, wave provider and plant, then the logger (which commits what is left).
     // Returns true if the logger exited cleanly. Idempotent.
     bool stop();
 
@@ -99,7 +98,7 @@ private:
 // damaged file, before anything is started.
 std::uint32_t next_run_id(const std::string& db);
 
-// Whether an interrupt (SIGINT/SIGTERM) arrived while a session was running.
+// The signal that interrupted a session (SIGINT/SIGTERM), 0 if none.
 int interrupted_signal();
 
 } // namespace harbour::cli

@@ -12,8 +12,17 @@ constexpr dds_attach_t guard_token = 0;
 constexpr std::chrono::milliseconds drain_period{20};
 } // namespace
 
-node::node(dds_domainid_t domain)
-    : pp_(domain)
+participant node::make_participant(
+    dds_domainid_t domain, const std::string& config, std::optional<class domain>& keep)
+{
+    if (!config.empty()) {
+        keep.emplace(domain, config);
+    }
+    return participant(domain);
+}
+
+node::node(dds_domainid_t domain, const std::string& config)
+    : pp_(make_participant(domain, config, domain_))
     , guard_(pp_)
     , ws_(pp_)
 {

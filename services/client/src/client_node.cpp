@@ -39,7 +39,7 @@ struct client_node::impl {
 
     explicit impl(client_options o)
         : opt(std::move(o))
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_goal(n.pp())
         , t_control(n.pp())
         , t_event(n.pp())

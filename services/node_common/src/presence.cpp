@@ -2,6 +2,8 @@
 
 #include "harbour/node/convert.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 
 namespace harbour::node {
@@ -53,8 +55,11 @@ void presence_link::refresh(const own_endpoint& ep)
     if (table_.own(ep.bit) == peers) {
         return;
     }
+    spdlog::debug("presence: endpoint {} now matched with {} participant(s)", ep.bit, peers.size());
     table_.set_own(ep.bit, std::move(peers));
-    announce();
+    if (started_) {
+        announce();
+    }
     changed();
 }
 
@@ -63,7 +68,9 @@ void presence_link::announce()
     mine_.matches = table_.own_matches();
     harbour_msg_Presence m;
     to_wire(mine_, buffer_, m);
-    node_.send(writer_, m);
+    // Written at once, not through the outbox: the sample points into buffer_, which the next
+    // announcement rewrites. A KEEP_LAST writer never waits for room, so this cannot block.
+    writer_.write(m);
 }
 
 void presence_link::start()
@@ -73,7 +80,16 @@ void presence_link::start()
         table_.set_own(
             ep.bit, to_peers(dds::detail::matched_participants(ep.entity, ep.is_writer)));
     }
+    started_ = true;
     announce();
+}
+
+void presence_link::set_roles(std::uint32_t roles)
+{
+    mine_.roles = roles;
+    if (started_) {
+        announce();
+    }
 }
 
 void presence_link::set_model(const std::string& id, std::uint32_t version)
@@ -83,7 +99,9 @@ void presence_link::set_model(const std::string& id, std::uint32_t version)
     }
     mine_.model_id = id;
     mine_.model_version = version;
-    announce();
+    if (started_) {
+        announce();
+    }
 }
 
 void presence_link::take_presence()

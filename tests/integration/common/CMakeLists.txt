@@ -5,3 +5,4 @@
 add_library(harbour_test_common INTERFACE)
 target_include_directories(harbour_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(harbour::test_common ALIAS harbour_test_common)
+target_link_libraries(harbour_test_common INTERFACE harbour::node harbour::dds)

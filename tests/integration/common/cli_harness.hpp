@@ -1,10 +1,14 @@
 #pragma once
-// The CLI's side of the run protocol, for the suites that drive real plant, pilot, controller and
-// wave processes on one DDS domain: latched DockingGoal and RunControl writers, RunEvent and
-// ShipState readers on one waitset, and what they have received. A suite derives to add its own
-// topics: it watch()es their read conditions and takes their samples in its drain().
+// The driving side of the run protocol, for the suites that drive real plant, pilot, controller
+// and wave processes on one DDS domain: latched DockingGoal and RunControl writers, RunEvent and
+// ShipState readers, and what they have received — on the one node loop every harbour process
+// runs (dds::node), with a Presence so that a plant counts this participant as the ShipState
+// reader it is (and as commander or wave provider when a suite plays one: announce()). A suite
+// derives to add its own topics: it watch()es their read conditions and takes their samples in
+// its drain().
 
 #include "harbour/dds/dds.hpp"
+#include "harbour/node/presence.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -34,33 +38,43 @@ struct run_spec {
 
 class cli_harness {
 public:
-    // `max_wait` bounds each waitset wait in pump_until (dds::forever: up to the deadline).
-    explicit cli_harness(int domain, std::chrono::nanoseconds max_wait = dds::forever)
-        : pp_(domain)
-        , t_goal_(pp_)
-        , t_control_(pp_)
-        , t_event_(pp_)
-        , t_state_(pp_)
-        , w_goal_(pp_, t_goal_, dds::qos::latched())
-        , w_control_(pp_, t_control_, dds::qos::latched())
-        , r_event_(pp_, t_event_, dds::qos::events())
-        , r_state_(pp_, t_state_, dds::qos::state_stream())
+    // `max_wait` bounds each wait in pump_until (dds::forever: up to the deadline). `name` is the
+    // Presence name: a suite that plays the commander uses the name its runs give as
+    // RunControl.commander.
+    explicit cli_harness(
+        int domain, std::chrono::nanoseconds max_wait = dds::forever, std::string name = "test")
+        : n_(domain)
+        , t_goal_(n_.pp())
+        , t_control_(n_.pp())
+        , t_event_(n_.pp())
+        , t_state_(n_.pp())
+        , w_goal_(n_.pp(), t_goal_, dds::qos::latched())
+        , w_control_(n_.pp(), t_control_, dds::qos::latched())
+        , r_event_(n_.pp(), t_event_, dds::qos::events())
+        , r_state_(n_.pp(), t_state_, dds::qos::state_stream())
         , c_event_(r_event_)
         , c_state_(r_state_)
-        , ws_(pp_)
+        , presence_(n_, std::move(name), protocol::role_bit(protocol::role::client), "")
         , max_wait_(max_wait)
     {
-        ws_.attach(c_event_, 1);
-        ws_.attach(c_state_, 2);
+        presence_.add(protocol::endpoint::event_reader, r_event_);
+        presence_.add(protocol::endpoint::state_reader, r_state_);
+        watch(c_event_, 1);
+        watch(c_state_, 2);
+        if (max_wait_ != dds::forever) {
+            n_.on_timer([](std::chrono::steady_clock::time_point) {},
+                [this] { return std::chrono::steady_clock::now() + max_wait_; });
+        }
     }
     cli_harness(const cli_harness&) = delete;
     cli_harness& operator=(const cli_harness&) = delete;
-    virtual ~cli_harness() = default;
+    virtual ~cli_harness() { n_.close(); }
 
     // Publishes the goal and a START for `r`: calm water, seed 1, dt 0.1 s in 10 substeps;
     // `edit` may change the RunControl before it is written (a sea state, another seed).
     template <class Edit> void start(const run_spec& r, Edit edit)
     {
+        announce_now();
         harbour_msg_DockingGoal g{};
         dds::set_string(g.vessel_id, r.vessel);
         g.run_id = r.run_id;
@@ -103,24 +117,24 @@ public:
         w_control_.write(c);
     }
 
-    // Takes what the readers hold until pred() holds (true) or the timeout passes (false).
+    // Runs the node loop, taking what the readers hold, until pred() holds (true) or the timeout
+    // passes (false).
     template <class P> bool pump_until(P pred, std::chrono::milliseconds timeout)
     {
+        announce_now();
         const auto deadline = std::chrono::steady_clock::now() + timeout;
-        for (;;) {
-            drain();
-            if (pred()) {
-                return true;
-            }
-            const auto now = std::chrono::steady_clock::now();
-            if (now >= deadline) {
-                return false;
-            }
-            ws_.wait(std::min<std::chrono::nanoseconds>(deadline - now, max_wait_));
-        }
+        const bool ok = n_.run_until(
+            [&] {
+                drain();
+                return pred();
+            },
+            deadline);
+        auto lock = n_.lock();
+        drain();
+        return ok || pred();
     }
 
-    // The first event of run `run` other than STARTED: of any vessel, or of `vessel`.
+    // The first event of run `run` other than STARTED and LOGGED: of any vessel, or of `vessel`.
     std::optional<harbour_msg_RunEvent> terminal(std::uint32_t run) const
     {
         return first_terminal(std::nullopt, run);
@@ -148,9 +162,23 @@ public:
     const std::vector<harbour_msg_ShipState>& all_states() const { return states_; }
 
 protected:
-    dds::participant& participant() { return pp_; }
+    const dds::participant& participant() const { return n_.pp(); }
     dds::topic<harbour_msg_ShipState>& state_topic() { return t_state_; }
-    void watch(const dds::read_condition& c, dds_attach_t token) { ws_.attach(c, token); }
+    // Takes what the readers hold whenever `c` triggers (the token is kept for old callers).
+    void watch(const dds::read_condition& c, dds_attach_t token)
+    {
+        (void)token;
+        n_.on_trigger(c, [this] { drain(); });
+    }
+    // A role this participant plays and one of its endpoints (endpoint::* bit), announced in its
+    // Presence: a commander's ShipCommand writer, a wave provider's WaveForce writer.
+    template <class E> void announce(protocol::role r, std::uint32_t bit, const E& endpoint)
+    {
+        roles_ |= protocol::role_bit(r);
+        presence_.add(bit, endpoint);
+        auto lock = n_.lock();
+        presence_.set_roles(roles_);
+    }
 
     // Takes every sample the readers hold; a suite with readers of its own takes theirs after.
     virtual void drain()
@@ -174,11 +202,20 @@ protected:
     }
 
 private:
+    void announce_now()
+    {
+        if (!announced_) {
+            announced_ = true;
+            presence_.start();
+        }
+    }
+
     std::optional<harbour_msg_RunEvent> first_terminal(
         const std::optional<std::string>& vessel, std::uint32_t run) const
     {
         for (const auto& e : events_) {
             if (e.run_id == run && e.kind != harbour_msg_EVENT_STARTED
+                && e.kind != harbour_msg_EVENT_LOGGED
                 && (!vessel || dds::get_string(e.vessel_id) == *vessel)) {
                 return e;
             }
@@ -186,7 +223,7 @@ private:
         return std::nullopt;
     }
 
-    dds::participant pp_;
+    dds::node n_;
     dds::topic<harbour_msg_DockingGoal> t_goal_;
     dds::topic<harbour_msg_RunControl> t_control_;
     dds::topic<harbour_msg_RunEvent> t_event_;
@@ -197,7 +234,9 @@ private:
     dds::reader<harbour_msg_ShipState> r_state_;
     dds::read_condition c_event_;
     dds::read_condition c_state_;
-    dds::waitset ws_;
+    node::presence_link presence_;
+    std::uint32_t roles_ = protocol::role_bit(protocol::role::client);
+    bool announced_ = false;
     std::chrono::nanoseconds max_wait_;
     std::vector<harbour_msg_RunEvent> events_;
     std::vector<harbour_msg_ShipState> states_;

@@ -39,12 +39,19 @@ public:
         , t_wave_(participant())
     {
         if (with_command_writer) {
+            // Plays the commander named "test" (its Presence name).
             w_command_.emplace(participant(), t_command_, dds::qos::state_stream());
+            announce(harbour::protocol::role::commander,
+                harbour::protocol::endpoint::command_writer, *w_command_);
         }
     }
 
     // Makes this participant a wave provider as well.
-    void provide_waves() { w_wave_.emplace(participant(), t_wave_, dds::qos::state_stream()); }
+    void provide_waves()
+    {
+        w_wave_.emplace(participant(), t_wave_, dds::qos::state_stream());
+        announce(harbour::protocol::role::wave, harbour::protocol::endpoint::wave_writer, *w_wave_);
+    }
 
     void wave(const std::string& vessel, std::uint32_t run, long long step, double x_n,
         double eta_surge_m)
@@ -80,9 +87,16 @@ public:
         w_command_->write(c);
     }
 
+    // The states of a run, one per step (the plant sends an unanswered state again).
     std::vector<harbour_msg_ShipState> states(const std::string& vessel, std::uint32_t run) const
     {
-        return of_run(all_states(), run, vessel);
+        std::vector<harbour_msg_ShipState> out;
+        for (const auto& s : of_run(all_states(), run, vessel)) {
+            if (out.empty() || s.step > out.back().step) {
+                out.push_back(s);
+            }
+        }
+        return out;
     }
 
 private:

@@ -58,16 +58,29 @@ public:
         });
     }
 
+    // One sample per step: the plant sends an unanswered state again, and the provider answers
+    // it again.
     std::vector<harbour_msg_ShipState> states(std::uint32_t run) const
     {
-        return of_run(all_states(), run);
+        return once_per_step(of_run(all_states(), run));
     }
     std::vector<harbour_msg_WaveForce> forces(std::uint32_t run) const
     {
-        return of_run(forces_, run);
+        return once_per_step(of_run(forces_, run));
     }
 
 private:
+    template <class T> static std::vector<T> once_per_step(const std::vector<T>& all)
+    {
+        std::vector<T> out;
+        for (const auto& s : all) {
+            if (out.empty() || s.step > out.back().step) {
+                out.push_back(s);
+            }
+        }
+        return out;
+    }
+
     void drain() override
     {
         cli_harness::drain();

@@ -140,15 +140,15 @@ TEST_F(plant_fixture, an_unanswered_state_is_sent_again_with_growing_intervals)
     plant.on_control(start_of(1), clock.now, out);
     ASSERT_EQ(states().size(), 1u);
     ASSERT_TRUE(plant.next_deadline().has_value());
-    EXPECT_EQ(*plant.next_deadline(), clock.now + hp::seconds(0.05));
-    clock.advance(0.05);
+    EXPECT_EQ(*plant.next_deadline(), clock.now + hp::seconds(0.25));
+    clock.advance(0.25);
     plant.on_tick(clock.now, out);
     ASSERT_EQ(states().size(), 2u);
     EXPECT_EQ(states()[1].step, 0);
-    clock.advance(0.05);
+    clock.advance(0.25);
     plant.on_tick(clock.now, out);
     EXPECT_EQ(states().size(), 2u) << "the second re-send waits twice as long";
-    clock.advance(0.05);
+    clock.advance(0.25);
     plant.on_tick(clock.now, out);
     EXPECT_EQ(states().size(), 3u);
     EXPECT_EQ(counters.states_resent, 2u);
@@ -169,6 +169,7 @@ TEST_F(plant_fixture, silent_commander_and_silent_wave_provider_abort_naming_the
         clock.advance(0.05);
         plant.on_tick(clock.now, out);
     }
+    EXPECT_EQ(counters.states_resent, 3u) << "after 0.25, 0.75 and 1.75 s";
     auto e = terminal();
     ASSERT_TRUE(e.has_value());
     EXPECT_EQ(e->kind, hp::event_kind::aborted);

@@ -6,6 +6,8 @@
 
 #include <dds/dds.h>
 
+#include <string>
+
 namespace harbour::dds {
 
 class entity {
@@ -60,6 +62,16 @@ private:
 };
 
 class qos_profile;
+
+// A domain with an explicit configuration (Cyclone's dds_create_domain): for a program that must
+// not depend on CYCLONEDDS_URI — the CLI pins its own participant to the loopback config this
+// way instead of changing its environment. `config` is what CYCLONEDDS_URI would hold (an XML
+// fragment or "file://…", comma-separated). Create it before any participant of the domain;
+// deleting it deletes them. Throws dds::error (e.g. the domain exists already in this process).
+class domain : public entity {
+public:
+    domain(dds_domainid_t id, const std::string& config);
+};
 
 // A domain participant. The Cyclone configuration (network interface, peers) comes from the
 // CYCLONEDDS_URI environment variable, as for every Cyclone program; harbour's tests and

@@ -34,9 +34,10 @@ class node {
 public:
     using clock = std::chrono::steady_clock;
 
-    // Creates the participant (CYCLONEDDS_URI gives the network configuration). Throws
+    // Creates the participant. The network configuration is `config` (as CYCLONEDDS_URI would
+    // hold it: "file://…" or XML) when given, else Cyclone's own lookup (CYCLONEDDS_URI). Throws
     // dds::error.
-    explicit node(dds_domainid_t domain);
+    explicit node(dds_domainid_t domain, const std::string& config = {});
     ~node();
     node(const node&) = delete;
     node& operator=(const node&) = delete;
@@ -147,6 +148,9 @@ private:
     std::optional<clock::time_point> next_deadline() const;
     void resume_paused(clock::time_point now);
 
+    static participant make_participant(
+        dds_domainid_t domain, const std::string& config, std::optional<class domain>& keep);
+    std::optional<class domain> domain_; // before pp_: deleted after it
     participant pp_;
     guard_condition guard_;
     waitset ws_;

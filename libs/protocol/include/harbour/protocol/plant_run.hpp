@@ -37,8 +37,8 @@ struct plant_settings {
     double supersede_grace_s = 0.1;
     // An unanswered ShipState(k) is sent again after this (wall, s), then after twice as long, up
     // to resend_max_s: a reader that matched a moment too late gets it after all.
-    double resend_after_s = 0.05;
-    double resend_max_s = 0.8;
+    double resend_after_s = 0.25;
+    double resend_max_s = 1.0;
     // Real time: at most this many overdue steps are integrated in one go.
     int max_catch_up_steps = 50;
 };

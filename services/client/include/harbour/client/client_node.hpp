@@ -25,6 +25,8 @@ struct client_options {
     std::string name = "campaign"; // its Presence name, and the origin of its own verdicts
     std::uint32_t roles = protocol::role_bit(protocol::role::client);
     std::string vessel; // announced vessel scope ("" every vessel)
+    // The Cyclone configuration ("file://…" or XML) for this participant; empty: CYCLONEDDS_URI.
+    std::string dds_config;
 };
 
 class client_node {

@@ -44,6 +44,8 @@ public:
     const protocol::peer_id& self() const { return self_; }
     // A commander with a network announces the model in force (under the node's lock).
     void set_model(const std::string& id, std::uint32_t version);
+    // Changes the roles announced (a test harness that takes on another one); under the lock.
+    void set_roles(std::uint32_t roles);
 
 private:
     struct own_endpoint {
@@ -67,6 +69,7 @@ private:
     // Which Presence writer (publication handle) announced which participant.
     std::vector<std::pair<dds_instance_handle_t, protocol::peer_id>> writers_;
     std::vector<harbour_msg_PeerMatch> buffer_;
+    bool started_ = false;
     dds::topic<harbour_msg_Presence> topic_;
     dds::writer<harbour_msg_Presence> writer_;
     dds::reader<harbour_msg_Presence> reader_;
