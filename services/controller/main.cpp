@@ -1,6 +1,7 @@
-// harbour-controller: the trained ANN in the loop (docs/controller.md). Loads --model at start
-// and/or takes ModelUpdates; answers every ShipState with the network's ShipCommand, clamped to
-// the ship's limits; DOCKED/FAULT as every commander (docs/protocol.md).
+// harbour-controller: the trained ANN in the loop (docs/controller.md). Loads --model files at
+// start (the default model, and models of single vessels) and/or takes ModelUpdates; answers every
+// ShipState with its vessel's network's ShipCommand, clamped to the ship's limits; DOCKED/FAULT as
+// every commander (docs/protocol.md).
 
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
@@ -17,9 +18,10 @@ int main(int argc, char** argv)
             "Takes newer models from ModelUpdate between two steps.");
         harbour::node::add_common_flags(options);
         options.add_options()("model",
-            "model file (JSON, `harbour train --out`); without it the first ModelUpdate is "
-            "used",
-            cxxopts::value<std::string>()->default_value(""))("stale-after",
+            "FILE: the default model (JSON, `harbour train --out`) for every vessel without one "
+            "of its own; ID=FILE: vessel ID's own model (repeatable). Without any, ModelUpdates "
+            "bring them",
+            cxxopts::value<std::vector<std::string>>())("stale-after",
             "real time: a ShipState older than this many seconds when answered gets rpm 0 (s)",
             cxxopts::value<std::string>()->default_value("0.5"));
         harbour::node::add_name_flag(options,
@@ -47,13 +49,47 @@ int main(int argc, char** argv)
         opt.policy.lim = harbour::node::load_ship(flags.config).lim;
         // A bad model is a bad input: refused before any DDS entity exists.
         std::shared_ptr<const harbour::controller::controller_model> initial;
-        const auto model_path = result["model"].as<std::string>();
-        if (!model_path.empty()) {
-            initial = harbour::controller::load_file(model_path);
+        harbour::controller::vessel_models own;
+        if (result.count("model")) {
+            for (const auto& spec : result["model"].as<std::vector<std::string>>()) {
+                if (spec.empty()) {
+                    continue; // `--model ''`: no file, as before
+                }
+                // ID=FILE when what comes before the first '=' can be a vessel id; a path such
+                // as dir/a=b.json stays a file.
+                const auto eq = spec.find('=');
+                const bool for_vessel
+                    = eq != std::string::npos && spec.find('/') > eq; // npos when there is no '/'
+                if (!for_vessel) {
+                    if (initial) {
+                        throw harbour::common::input_error("--model: a second default model ("
+                            + spec + " after " + initial->origin
+                            + "); a vessel's own model is --model ID=FILE");
+                    }
+                    initial = harbour::controller::load_file(spec);
+                    continue;
+                }
+                const std::string id = spec.substr(0, eq);
+                const std::string file = spec.substr(eq + 1);
+                if (id.empty() || id.size() > 31 || file.empty()) {
+                    throw harbour::common::input_error("--model: expected FILE or ID=FILE with a "
+                                                       "vessel id of 1..31 characters, got '"
+                        + spec + "'");
+                }
+                if (!flags.vessel.empty() && id != flags.vessel) {
+                    throw harbour::common::input_error("--model " + spec + ": this controller "
+                        + "serves only vessel '" + flags.vessel + "' (--vessel)");
+                }
+                if (own.count(id) != 0) {
+                    throw harbour::common::input_error(
+                        "--model: vessel '" + id + "' has two model files");
+                }
+                own.emplace(id, harbour::controller::load_file(file));
+            }
         }
         harbour::node::setup_logging(opt.commander.name, flags.log_level);
 
         return harbour::node::serve(
-            [&] { return harbour::controller::controller_node(opt, initial); });
+            [&] { return harbour::controller::controller_node(opt, initial, own); });
     });
 }

@@ -7,14 +7,25 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <utility>
 
 namespace harbour::controller {
 
-ann_policy::ann_policy(policy_options options, std::shared_ptr<const controller_model> initial)
+ann_policy::ann_policy(
+    policy_options options, std::shared_ptr<const controller_model> initial, vessel_models own)
     : opt_(options)
-    , current_(std::move(initial))
-    , newest_(current_)
 {
+    if (initial) {
+        models_.emplace(std::string(), std::move(initial));
+    }
+    for (auto& [vessel, m] : own) {
+        if (vessel.empty() || !m) {
+            throw std::invalid_argument("ann_policy: a vessel model needs a vessel id and a model");
+        }
+        models_.emplace(vessel, std::move(m));
+        ++counters_.vessel_models;
+    }
 }
 
 ann_policy::vessel_memory& ann_policy::memory(std::string_view vessel)
@@ -24,50 +35,99 @@ ann_policy::vessel_memory& ann_policy::memory(std::string_view vessel)
             return v;
         }
     }
-    vessels_.push_back(vessel_memory{std::string(vessel)});
-    return vessels_.back();
+    vessel_memory& mem = vessels_.emplace_back();
+    mem.id = std::string(vessel);
+    return mem;
 }
 
-void ann_policy::offer(std::shared_ptr<const controller_model> m)
+const std::shared_ptr<const controller_model>* ann_policy::slot_locked(
+    std::string_view vessel) const
+{
+    const auto it = models_.find(vessel);
+    return it == models_.end() ? nullptr : &it->second;
+}
+
+void ann_policy::offer(std::string_view vessel, std::shared_ptr<const controller_model> m)
 {
     if (!m) {
         return;
     }
-    std::shared_ptr<const controller_model> retired;
+    // Released below, outside the lock, on the caller's (worker's) thread: the models steps
+    // stopped using, and a parked model that never answered a step.
+    std::vector<std::shared_ptr<const controller_model>> retired;
+    std::shared_ptr<const controller_model> replaced;
     {
-        std::lock_guard lock(pending_mutex_);
-        // Whatever sits in the slot — an older parked model never used, or the one a swap
-        // retired — is released here, outside the lock, on the caller's (worker's) thread.
-        retired = std::move(pending_);
-        pending_ = m;
-        newest_ = std::move(m);
-        has_pending_.store(true, std::memory_order_release);
+        std::lock_guard lock(models_mutex_);
+        retired.swap(retired_);
+        const auto it = models_.find(vessel);
+        if (it == models_.end()) {
+            models_.emplace(std::string(vessel), std::move(m));
+            if (!vessel.empty()) {
+                ++counters_.vessel_models;
+            }
+        } else {
+            replaced = std::exchange(it->second, std::move(m));
+        }
+        offers_.fetch_add(1, std::memory_order_release);
+    }
+    if (on_offer_) {
+        on_offer_();
     }
 }
 
-std::shared_ptr<const controller_model> ann_policy::newest() const
+std::shared_ptr<const controller_model> ann_policy::newest(std::string_view vessel) const
 {
-    std::lock_guard lock(pending_mutex_);
-    return newest_;
+    std::lock_guard lock(models_mutex_);
+    const auto* m = slot_locked(vessel);
+    return m ? *m : nullptr;
 }
 
-void ann_policy::take_pending(const step_context& ctx)
+std::shared_ptr<const controller_model> ann_policy::model_for(std::string_view vessel) const
 {
-    std::lock_guard lock(pending_mutex_);
-    if (!has_pending_.load(std::memory_order_relaxed)) {
+    std::lock_guard lock(models_mutex_);
+    const auto* m = slot_locked(vessel);
+    if (!m) {
+        m = slot_locked({});
+    }
+    return m ? *m : nullptr;
+}
+
+std::vector<std::string> ann_policy::vessels_with_models() const
+{
+    std::lock_guard lock(models_mutex_);
+    std::vector<std::string> ids;
+    for (const auto& [vessel, m] : models_) {
+        if (!vessel.empty()) {
+            ids.push_back(vessel);
+        }
+    }
+    return ids;
+}
+
+void ann_policy::take_offered(const step_context& ctx, vessel_memory& mem)
+{
+    std::lock_guard lock(models_mutex_);
+    mem.seen_offers = offers_.load(std::memory_order_relaxed);
+    const auto* own = ctx.vessel.empty() ? nullptr : slot_locked(ctx.vessel);
+    const auto* m = own ? own : slot_locked({});
+    if (!m || *m == mem.model) {
         return;
     }
-    // The retired model stays in the slot (has_pending_ false) until offer() frees it.
-    std::swap(current_, pending_);
-    has_pending_.store(false, std::memory_order_relaxed);
-    if (pending_) {
+    const char* whose = own ? "its own" : "the default";
+    if (mem.model) {
         ++counters_.swaps;
-        spdlog::info("model {} in force from {} run {} step {} (t {:.1f} s), replacing {}",
-            current_->describe(), ctx.vessel, ctx.run_id, ctx.step, ctx.t_s, pending_->describe());
+        spdlog::info(
+            "model {} in force from {} run {} step {} (t {:.1f} s; {} model), replacing {}",
+            (*m)->describe(), ctx.vessel, ctx.run_id, ctx.step, ctx.t_s, whose,
+            mem.model->describe());
+        // Kept, not freed here: freeing a big network would cost this step its time (another
+        // vessel may be using it anyway). The next offer() frees it on its own thread.
+        retired_.push_back(std::move(mem.model));
     } else {
-        spdlog::info("model {} in force from {} run {} step {} (t {:.1f} s)", current_->describe(),
-            ctx.vessel, ctx.run_id, ctx.step, ctx.t_s);
+        spdlog::info("model {} in force from {} run {} step {} (t {:.1f} s; {} model)",
+            (*m)->describe(), ctx.vessel, ctx.run_id, ctx.step, ctx.t_s, whose);
     }
+    mem.model = *m;
 }
 
 dynamics::command ann_policy::command(const dynamics::state& s, const guidance::docking_goal& g)
@@ -86,15 +146,20 @@ dynamics::command ann_policy::command_at(
 dynamics::command ann_policy::decide(
     const step_context& ctx, const dynamics::state& s, const guidance::docking_goal& g)
 {
-    // A swap only ever happens here, between two steps: the step below uses one model.
-    if (has_pending_.load(std::memory_order_acquire)) {
-        take_pending(ctx);
-    }
     vessel_memory& mem = memory(ctx.vessel);
-    if (ctx.run_id != mem.run_id) {
-        mem = vessel_memory{mem.id, 0.0, false, false, ctx.run_id};
+    // A swap only ever happens here, between two steps of this vessel: the step below uses one
+    // model. Without a new offer this is one atomic load.
+    if (offers_.load(std::memory_order_acquire) != mem.seen_offers) {
+        take_offered(ctx, mem);
     }
-    if (!current_) {
+    if (ctx.run_id != mem.run_id) {
+        mem.last_rudder_rad = 0.0;
+        mem.stale = false;
+        mem.incomplete = false;
+        mem.run_id = ctx.run_id;
+    }
+    const controller_model* current = mem.model.get();
+    if (current == nullptr) {
         ++counters_.no_model;
         if (!warned_no_model_) {
             warned_no_model_ = true;
@@ -120,14 +185,14 @@ dynamics::command ann_policy::decide(
             "{} run {} step {}: fresh ShipState again, steering", ctx.vessel, ctx.run_id, ctx.step);
     }
     // The network would be fed a default in place of what was not measured: hold instead.
-    const bool needs_velocity = current_->features != ann::feature_set::paper;
+    const bool needs_velocity = current->features != ann::feature_set::paper;
     if (!ctx.pose_valid || (needs_velocity && !ctx.velocity_valid)) {
         ++counters_.incomplete;
         if (!mem.incomplete) {
             spdlog::warn("{} run {} step {}: ShipState without valid {} ({} features need it): "
                          "rpm 0, rudder held at {:.1f}°",
                 ctx.vessel, ctx.run_id, ctx.step, ctx.pose_valid ? "velocity" : "pose",
-                ann::to_string(current_->features), mem.last_rudder_rad * 180.0 / std::numbers::pi);
+                ann::to_string(current->features), mem.last_rudder_rad * 180.0 / std::numbers::pi);
         }
         mem.incomplete = true;
         return dynamics::command{mem.last_rudder_rad, 0.0};
@@ -135,14 +200,14 @@ dynamics::command ann_policy::decide(
     mem.incomplete = false;
     dynamics::command c;
     try {
-        c = predict_command(*current_, s, g);
+        c = predict_command(*current, s, g);
     } catch (const common::domain_error& e) {
         ++counters_.non_finite;
-        throw common::domain_error(std::string("model ") + current_->describe() + ": " + e.what());
+        throw common::domain_error(std::string("model ") + current->describe() + ": " + e.what());
     }
     if (!(std::isfinite(c.rudder_rad) && std::isfinite(c.rpm))) {
         ++counters_.non_finite;
-        throw common::domain_error("model " + current_->describe() + " gave a non-finite command");
+        throw common::domain_error("model " + current->describe() + " gave a non-finite command");
     }
     const auto& lim = opt_.lim;
     if (std::abs(c.rudder_rad) > lim.rudder_max_rad) {
@@ -158,16 +223,17 @@ dynamics::command ann_policy::decide(
     return c;
 }
 
-std::string ann_policy::summary() const
+std::string ann_policy::summary(std::string_view vessel) const
 {
     const auto& c = counters_;
-    const auto m = newest();
+    const auto m = model_for(vessel);
     return fmt::format("network answers {} (rudder clamped {}, rpm clamped {}); stale states {}; "
                        "incomplete states {}; "
-                       "before any model {}; non-finite outputs {}; model swaps {}; model {}",
+                       "before any model {}; non-finite outputs {}; model swaps {}; model {}; "
+                       "vessel models {}",
         c.answered.load(), c.rudder_clamped.load(), c.rpm_clamped.load(), c.stale.load(),
         c.incomplete.load(), c.no_model.load(), c.non_finite.load(), c.swaps.load(),
-        m ? m->describe() : std::string("none"));
+        m ? m->describe() : std::string("none"), c.vessel_models.load());
 }
 
 } // namespace harbour::controller

@@ -5,15 +5,25 @@
 namespace harbour::controller {
 
 controller_node::controller_node(
-    controller_options options, std::shared_ptr<const controller_model> initial)
+    controller_options options, std::shared_ptr<const controller_model> initial, vessel_models own)
+    : vessel_(options.commander.vessel)
 {
-    auto pol = std::make_unique<ann_policy>(options.policy, std::move(initial));
+    auto pol = std::make_unique<ann_policy>(options.policy, std::move(initial), std::move(own));
     policy_ = pol.get();
     options.commander.source = commander::command_source::ann;
     node_ = std::make_unique<commander::commander_node>(options.commander, std::move(pol));
+    model_changed_ = std::make_unique<dds::guard_condition>(node_->participant());
+    node_->attach(*model_changed_, [this] {
+        model_changed_->reset();
+        announce_model();
+    });
+    // Triggering a guard is all the offering thread does; the Presence write happens on the loop.
+    policy_->on_offer([guard = model_changed_.get()] { guard->trigger(); });
     updates_
         = std::make_unique<model_updates>(node_->participant(), options.commander.vessel, *policy_);
     node_->attach(updates_->condition(), [this] { updates_->on_trigger(); });
+    // The models given at start are announced on the loop's first wake.
+    model_changed_->trigger();
 }
 
 controller_node::~controller_node()
@@ -22,12 +32,26 @@ controller_node::~controller_node()
     updates_.reset();
 }
 
+void controller_node::announce_model()
+{
+    const auto m = policy_->model_for(vessel_);
+    node_->presence().set_model(m ? m->id : std::string(), m ? m->version : 0);
+}
+
 void controller_node::run()
 {
+    const auto vessels = policy_->vessels_with_models();
     if (const auto m = policy_->newest()) {
-        spdlog::info("model {} from {}", m->describe(), m->origin);
-    } else {
+        spdlog::info("model {} from {} (default model)", m->describe(), m->origin);
+    } else if (vessels.empty()) {
         spdlog::info("no model yet: waiting for a ModelUpdate (states meanwhile get rpm 0)");
+    } else {
+        spdlog::info("no default model: vessels without a model of their own get rpm 0 until a "
+                     "ModelUpdate for them or for every vessel");
+    }
+    for (const auto& v : vessels) {
+        const auto m = policy_->newest(v);
+        spdlog::info("model {} from {} for '{}'", m->describe(), m->origin, v);
     }
     node_->run();
     spdlog::info("{}", summary());
@@ -50,7 +74,7 @@ commander::commander_counters controller_node::commander_counters() const
 
 std::string controller_node::summary() const
 {
-    return policy_->summary() + "; " + updates_->summary();
+    return policy_->summary(vessel_) + "; " + updates_->summary();
 }
 
 } // namespace harbour::controller

@@ -6,6 +6,17 @@
 
 namespace harbour::controller {
 
+namespace {
+
+// Whom a model of vessel id `vessel` answers, for messages.
+std::string whose(std::string_view vessel)
+{
+    return vessel.empty() ? std::string("every vessel without a model of its own")
+                          : fmt::format("'{}'", vessel);
+}
+
+} // namespace
+
 model_loader::model_loader(ann_policy& policy)
     : policy_(policy)
     , worker_([this] { work(); })
@@ -23,11 +34,12 @@ model_loader::~model_loader()
     worker_.join();
 }
 
-void model_loader::submit(std::string json_text, std::string model_id, std::uint32_t version)
+void model_loader::submit(
+    std::string json_text, std::string model_id, std::uint32_t version, std::string vessel)
 {
     {
         std::lock_guard lock(mutex_);
-        jobs_.push_back(job{std::move(json_text), std::move(model_id), version});
+        jobs_.push_back(job{std::move(json_text), std::move(model_id), std::move(vessel), version});
     }
     cv_.notify_all();
 }
@@ -60,15 +72,16 @@ void model_loader::work()
                       .count();
             spdlog::info(
                 "ModelUpdate '{}' v{} accepted ({} bytes parsed and checked in {:.1f} ms): "
-                "{}; in force from the next step",
-                j.id, j.version, j.text.size(), ms, m->describe());
-            policy_.offer(std::move(m));
+                "{}; in force from the next step of {}",
+                j.id, j.version, j.text.size(), ms, m->describe(), whose(j.vessel));
+            // Counted first: whoever the offer wakes sees it accepted.
             ++counters_.accepted;
+            policy_.offer(j.vessel, std::move(m));
         } catch (const std::exception& e) {
             ++counters_.rejected;
-            const auto keep = policy_.newest();
-            spdlog::error("ModelUpdate '{}' v{} rejected, keeping {}: {}", j.id, j.version,
-                keep ? keep->describe() : std::string("no model"), e.what());
+            const auto keep = policy_.model_for(j.vessel);
+            spdlog::error("ModelUpdate '{}' v{} rejected, keeping {} for {}: {}", j.id, j.version,
+                keep ? keep->describe() : std::string("no model"), whose(j.vessel), e.what());
         }
         lock.lock();
         busy_ = false;
@@ -84,10 +97,14 @@ model_updates::model_updates(const dds::participant& pp, std::string vessel, ann
     , condition_(reader_)
     , loader_(policy)
 {
-    if (const auto m = policy_.newest()) {
-        have_known_ = true;
-        known_id_ = m->id;
-        known_version_ = m->version;
+    auto remember = [&](const std::string& id) {
+        if (const auto m = policy_.newest(id)) {
+            known_[id] = known_model{m->id, m->version};
+        }
+    };
+    remember({});
+    for (const auto& id : policy_.vessels_with_models()) {
+        remember(id);
     }
 }
 
@@ -95,26 +112,25 @@ void model_updates::on_trigger()
 {
     reader_.take_each([&](const harbour_msg_ModelUpdate& u, const dds_sample_info_t&) {
         ++counters_.received;
-        const std::string_view vessel = dds::get_string(u.vessel_id);
+        const std::string vessel(dds::get_string(u.vessel_id));
         const std::string id(dds::get_string(u.model_id));
-        if (!vessel_.empty() && vessel != vessel_) {
+        if (!vessel_.empty() && !vessel.empty() && vessel != vessel_) {
             ++counters_.other_vessel;
             return;
         }
-        if (have_known_ && id == known_id_ && u.version <= known_version_) {
+        const auto it = known_.find(vessel);
+        if (it != known_.end() && id == it->second.id && u.version <= it->second.version) {
             ++counters_.not_newer;
-            spdlog::info("ModelUpdate '{}' v{} ignored: v{} is already known", id, u.version,
-                known_version_);
+            spdlog::info("ModelUpdate '{}' v{} for {} ignored: v{} is already known", id, u.version,
+                whose(vessel), it->second.version);
             return;
         }
-        have_known_ = true;
-        known_id_ = id;
-        known_version_ = u.version;
-        spdlog::info("ModelUpdate '{}' v{} for '{}' received (train mse {:.4g}, test mse {:.4g}); "
+        known_[vessel] = known_model{id, u.version};
+        spdlog::info("ModelUpdate '{}' v{} for {} received (train mse {:.4g}, test mse {:.4g}); "
                      "checking it",
-            id, u.version, vessel, u.train_mse, u.test_mse);
-        loader_.submit(
-            u.model_json != nullptr ? std::string(u.model_json) : std::string(), id, u.version);
+            id, u.version, whose(vessel), u.train_mse, u.test_mse);
+        loader_.submit(u.model_json != nullptr ? std::string(u.model_json) : std::string(), id,
+            u.version, vessel);
     });
 }
 

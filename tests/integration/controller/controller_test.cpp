@@ -1,5 +1,5 @@
 // harbour-controller among real processes (harbour-plant, harbour-pilot, harbour-logger) on
-// loopback, one DDS domain per case (70–76); a test-side participant plays the CLI (DockingGoal,
+// loopback, one DDS domain per case (70–77); a test-side participant plays the CLI (DockingGoal,
 // RunControl, ModelUpdate) and records what the processes publish.
 
 #include "cli_harness.hpp"
@@ -20,9 +20,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ann = harbour::ann;
@@ -97,14 +99,27 @@ public:
         , w_update_(participant(), t_update_, dds::qos::latched())
         , r_command_(participant(), t_command_, dds::qos::state_stream())
         , c_command_(r_command_)
+        , t_presence_(participant())
+        , r_presence_(participant(), t_presence_, dds::qos::presence())
+        , c_presence_(r_presence_)
     {
         watch(c_command_, 3);
+        watch(c_presence_, 4);
     }
 
-    void publish_model(const std::string& model_id, std::uint32_t version, const std::string& text)
+    // The model the process named `name` announces in its Presence (empty: none, or no Presence).
+    std::pair<std::string, std::uint32_t> announced_model(const std::string& name) const
+    {
+        const auto it = models_.find(name);
+        return it == models_.end() ? std::pair<std::string, std::uint32_t>() : it->second;
+    }
+
+    // A ModelUpdate for `for_vessel` ("" the default model).
+    void publish_model(const std::string& model_id, std::uint32_t version, const std::string& text,
+        const std::string& for_vessel = vessel)
     {
         harbour_msg_ModelUpdate u{};
-        dds::set_string(u.vessel_id, vessel);
+        dds::set_string(u.vessel_id, for_vessel);
         dds::set_string(u.model_id, model_id);
         u.version = version;
         std::string copy = text; // model_json is a non-const char*
@@ -154,8 +169,27 @@ public:
         }
         return k;
     }
+    // The same for run `run` of vessel `v` (several vessels may run the same run id at once).
+    std::map<long long, std::vector<harbour_msg_ShipCommand>> commands(
+        std::uint32_t run, const std::string& v) const
+    {
+        return by_step(of_vessel(commands_, v), run);
+    }
+    long long last_state_step(std::uint32_t run, const std::string& v) const
+    {
+        const auto steps = by_step(of_vessel(all_states(), v), run);
+        return steps.empty() ? -1 : steps.rbegin()->first;
+    }
 
 private:
+    template <class T>
+    static std::vector<T> of_vessel(const std::vector<T>& all, const std::string& v)
+    {
+        std::vector<T> out;
+        std::copy_if(all.begin(), all.end(), std::back_inserter(out),
+            [&](const T& s) { return dds::get_string(s.vessel_id) == v; });
+        return out;
+    }
     template <class T>
     static std::map<long long, std::vector<T>> by_step(const std::vector<T>& all, std::uint32_t run)
     {
@@ -172,6 +206,10 @@ private:
     {
         cli_harness::drain();
         r_command_.take(commands_);
+        r_presence_.take_each([&](const harbour_msg_Presence& p, const dds_sample_info_t&) {
+            models_[std::string(dds::get_string(p.name))]
+                = {std::string(dds::get_string(p.model_id)), p.model_version};
+        });
     }
 
     dds::topic<harbour_msg_ShipCommand> t_command_;
@@ -181,6 +219,10 @@ private:
     dds::reader<harbour_msg_ShipCommand> r_command_;
     dds::read_condition c_command_;
     std::vector<harbour_msg_ShipCommand> commands_;
+    dds::topic<harbour_msg_Presence> t_presence_;
+    dds::reader<harbour_msg_Presence> r_presence_;
+    dds::read_condition c_presence_;
+    std::map<std::string, std::pair<std::string, std::uint32_t>> models_; // by Presence name
 };
 
 // Waits until the logger has committed run `run_id` with an outcome.
@@ -349,7 +391,9 @@ TEST(controller, hot_swap_mid_run_misses_no_step)
         << plant->output() << controller->output();
     const std::string big = ann::to_text(big_constant_model(0.0, 333, 4, 200));
     h.publish_model("swap", 1, big);
-    ASSERT_TRUE(controller->wait_output("in force from boat1 run 1 step", 10s))
+    // boat1's own model now (the update names it), in place of the default (a.json).
+    const std::string a_id = std::filesystem::path(a).filename().string();
+    ASSERT_TRUE(controller->wait_output("replacing '" + a_id + "' v0", 10s))
         << controller->output();
     const auto commands_333 = [&] {
         for (const auto& [k, c] : h.commands(1)) {
@@ -557,6 +601,129 @@ TEST(controller, non_finite_output_faults_with_rpm_0)
     EXPECT_EQ(plant->wait_exit(5s), 0);
 }
 
+// (e) One controller, a model per vessel: boat1 and boat2 have models of their own (--model
+// ID=FILE), boat3 takes the default (--model FILE). Three runs at once on one plant are each
+// answered by their vessel's model, and a ModelUpdate for boat2 changes boat2's answers alone.
+TEST(controller, each_vessel_is_steered_by_its_own_model)
+{
+    constexpr int domain = 77;
+    const std::string d
+        = write_file(suite.path("default.json"), ann::to_text(constant_model(0.0, 300)));
+    const std::string one
+        = write_file(suite.path("boat1.json"), ann::to_text(constant_model(0.1, 400)));
+    const std::string two
+        = write_file(suite.path("boat2.json"), ann::to_text(constant_model(-0.1, 500)));
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain,
+        {"--model", d, "--model", "boat1=" + one, "--model", "boat2=" + two});
+    harness h(domain);
+    const std::vector<std::string> vessels{"boat1", "boat2", "boat3"};
+    for (const auto& v : vessels) {
+        run_spec r;
+        r.vessel = v;
+        r.time_limit_s = 100000; // ended by STOP
+        h.start(r);
+    }
+    const auto every_vessel_past = [&](long long k) {
+        return [&h, &vessels, k] {
+            return std::all_of(vessels.begin(), vessels.end(),
+                [&](const std::string& v) { return h.last_state_step(1, v) >= k; });
+        };
+    };
+    ASSERT_TRUE(h.pump_until(every_vessel_past(50), 30s))
+        << plant->output() << controller->output();
+    const auto id_of = [](const std::string& file) {
+        return std::filesystem::path(file).filename().string(); // a file model's id
+    };
+    // It serves every vessel: its Presence names the default model.
+    ASSERT_TRUE(
+        h.pump_until([&] { return h.announced_model("controller").first == id_of(d); }, 10s));
+    const auto has_rpm = [&](const std::string& v, double rpm) {
+        return [&h, v, rpm] {
+            const auto cmds = h.commands(1, v);
+            return std::any_of(cmds.begin(), cmds.end(),
+                [&](const auto& kc) { return kc.second.front().rpm == rpm; });
+        };
+    };
+    const auto latest_step = [&] {
+        long long k = 0;
+        for (const auto& v : vessels) {
+            k = std::max(k, h.last_state_step(1, v));
+        }
+        return k;
+    };
+    // boat2's own model: boat2 alone changes.
+    h.publish_model("two-b", 1, ann::to_text(constant_model(-0.2, 550)), "boat2");
+    ASSERT_TRUE(controller->wait_output("replacing '" + id_of(two) + "' v0", 10s))
+        << controller->output();
+    ASSERT_TRUE(h.pump_until(has_rpm("boat2", 550), 10s));
+    ASSERT_TRUE(h.pump_until(every_vessel_past(latest_step() + 50), 30s));
+    // A new default: boat3 alone changes (the others have their own), and the Presence says so.
+    h.publish_model("dflt-b", 2, ann::to_text(constant_model(0.05, 330)), "");
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            return h.announced_model("controller")
+                == std::pair<std::string, std::uint32_t>("dflt-b", 2);
+        },
+        10s))
+        << controller->output();
+    ASSERT_TRUE(h.pump_until(has_rpm("boat3", 330), 10s));
+    ASSERT_TRUE(h.pump_until(every_vessel_past(latest_step() + 50), 30s));
+    for (const auto& v : vessels) {
+        h.stop(1, v);
+    }
+    for (const auto& v : vessels) {
+        const auto e = h.wait_terminal(v, 1, 10s);
+        ASSERT_TRUE(e.has_value()) << v << "\n" << plant->output();
+        EXPECT_EQ(e->kind, harbour_msg_EVENT_STOPPED) << v << ": " << dds::get_string(e->reason);
+    }
+
+    // Every step of `v` answered by `first` up to a step, by `then` (if any) from it on. A state
+    // the plant sent again (no answer within 0.25 s on a busy machine) is answered again, the
+    // same way.
+    struct answer {
+        double rudder, rpm;
+    };
+    const auto check
+        = [&](const std::string& v, answer first, std::optional<answer> then) -> long long {
+        const auto cmds = h.commands(1, v);
+        EXPECT_GT(cmds.size(), 150u) << v;
+        long long from = -1;
+        for (const auto& [k, c] : cmds) {
+            if (then && from < 0 && c.front().rpm == then->rpm) {
+                from = k;
+            }
+            const answer& want = from >= 0 ? *then : first;
+            for (const auto& one : c) {
+                if (one.source != harbour_msg_COMMANDER_ANN || one.rpm != want.rpm
+                    || one.rudder != want.rudder) {
+                    ADD_FAILURE() << v << " step " << k << ": rudder " << one.rudder << ", rpm "
+                                  << one.rpm << " instead of " << want.rudder << ", " << want.rpm;
+                    return -2;
+                }
+            }
+        }
+        return from;
+    };
+    EXPECT_EQ(check("boat1", {0.1, 400}, std::nullopt), -1);
+    const long long boat2_from = check("boat2", {-0.1, 500}, answer{-0.2, 550});
+    const long long boat3_from = check("boat3", {0.0, 300}, answer{0.05, 330});
+    EXPECT_GT(boat2_from, 50);
+    EXPECT_GT(boat3_from, boat2_from + 50);
+    std::printf("one controller, three vessels: boat1 rpm 400 throughout; boat2 500 → 550 (its "
+                "own update) from step %lld; boat3 300 → 330 (new default) from step %lld\n",
+        boat2_from, boat3_from);
+
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    const std::string out = controller->output();
+    EXPECT_NE(out.find("model swaps 2; model 'dflt-b' v2"), std::string::npos) << out;
+    EXPECT_NE(out.find("vessel models 2"), std::string::npos) << out;
+    EXPECT_NE(out.find("accepted 2, rejected 0"), std::string::npos) << out;
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+}
+
 // (d) Bad inputs at start: one line naming the problem, exit 2, before touching DDS.
 TEST(controller, bad_model_or_flag_exits_2_with_one_clear_line)
 {
@@ -579,6 +746,9 @@ TEST(controller, bad_model_or_flag_exits_2_with_one_clear_line)
             "the state cannot supply this model's inputs: unknown feature set 'lidar'"},
         {{"--model", write_file(suite.path("renamed.json"), ann::to_text(renamed))},
             "heading [deg]"},
+        {{"--model", "boat2=" + suite.path("missing.json")}, "cannot read model file"},
+        {{"--vessel", "boat1", "--model", "boat2=" + write_file(suite.path("good.json"), good)},
+            "serves only vessel 'boat1'"},
         {{"--stale-after", "-1"}, "--stale-after"},
         {{"--name", ""}, "--name"},
         {{"--frobnicate"}, "frobnicate"},
@@ -594,7 +764,9 @@ TEST(controller, bad_model_or_flag_exits_2_with_one_clear_line)
         EXPECT_EQ(out.rfind("harbour-controller: ", 0), 0u) << out;
         EXPECT_NE(out.find(c.expect), std::string::npos) << out;
         if (c.args.front() == "--model") {
-            EXPECT_NE(out.find(c.args[1]), std::string::npos) << "the file is not named: " << out;
+            const std::string& spec = c.args[1];
+            const std::string file = spec.substr(spec.find('=') + 1); // the file of ID=FILE
+            EXPECT_NE(out.find(file), std::string::npos) << "the file is not named: " << out;
         }
     }
 }

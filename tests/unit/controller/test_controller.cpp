@@ -10,8 +10,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace ann = harbour::ann;
 namespace ctl = harbour::controller;
@@ -58,6 +61,17 @@ const harbour::dynamics::state somewhere{10.0, 5.0, 0.3, 2.0, 0.1, 0.01};
 ctl::step_context step(std::int64_t k, bool realtime = false, double age_s = 0.0)
 {
     return ctl::step_context{"boat1", 7, k, 0.1 * static_cast<double>(k), realtime, age_s};
+}
+
+// Step k of run 1 of `vessel`.
+ctl::step_context step_of(std::string_view vessel, std::int64_t k)
+{
+    return ctl::step_context{vessel, 1, k, 0.1 * static_cast<double>(k)};
+}
+
+std::shared_ptr<const ctl::controller_model> constant(double rpm, const std::string& id)
+{
+    return ctl::prepare(constant_model(0, rpm), id, 1, id);
 }
 
 } // namespace
@@ -220,4 +234,80 @@ TEST(model_loader, good_update_taken_bad_one_refused_old_model_kept)
     ASSERT_TRUE(loader.wait_idle(5s));
     EXPECT_EQ(loader.counters().accepted.load(), 1u);
     EXPECT_DOUBLE_EQ(p.decide(step(1), somewhere, berth).rpm, 333.0);
+}
+
+TEST(ann_policy, each_vessel_is_answered_by_its_own_model_and_the_rest_by_the_default)
+{
+    ctl::ann_policy p({}, constant(400, "default"),
+        ctl::vessel_models{{"boat1", constant(100, "one")}, {"boat2", constant(200, "two")}});
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat1", 0), somewhere, berth).rpm, 100.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat2", 0), somewhere, berth).rpm, 200.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat3", 0), somewhere, berth).rpm, 400.0);
+    EXPECT_EQ(p.model_for("boat1")->id, "one");
+    EXPECT_EQ(p.model_for("boat3")->id, "default");
+    EXPECT_EQ(p.model_for("")->id, "default");
+    EXPECT_EQ(p.newest("boat3"), nullptr); // no model of its own
+    EXPECT_EQ(p.vessels_with_models(), (std::vector<std::string>{"boat1", "boat2"}));
+    EXPECT_EQ(p.counters().vessel_models.load(), 2u);
+    EXPECT_EQ(p.counters().swaps.load(), 0u); // a vessel's first model is no swap
+    const std::string summary = p.summary();
+    EXPECT_NE(summary.find("model 'default' v1"), std::string::npos) << summary;
+    EXPECT_NE(summary.find("vessel models 2"), std::string::npos) << summary;
+    EXPECT_NE(p.summary("boat2").find("model 'two' v1"), std::string::npos);
+}
+
+TEST(ann_policy, a_swap_for_one_vessel_leaves_the_others_answers_alone)
+{
+    ctl::ann_policy p({}, constant(400, "default"),
+        ctl::vessel_models{{"boat1", constant(100, "one")}, {"boat2", constant(200, "two")}});
+    int offers = 0;
+    p.on_offer([&] { ++offers; });
+    for (std::int64_t k = 0; k < 3; ++k) {
+        p.decide(step_of("boat1", k), somewhere, berth);
+        p.decide(step_of("boat2", k), somewhere, berth);
+        p.decide(step_of("boat3", k), somewhere, berth);
+    }
+    p.offer("boat1", constant(111, "one-b"));
+    EXPECT_EQ(offers, 1);
+    // Parked until boat1's next step; the other vessels go on as before.
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat2", 3), somewhere, berth).rpm, 200.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat3", 3), somewhere, berth).rpm, 400.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat1", 3), somewhere, berth).rpm, 111.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat2", 4), somewhere, berth).rpm, 200.0);
+    EXPECT_EQ(p.counters().swaps.load(), 1u);
+    // A new default reaches only the vessels without a model of their own.
+    p.offer(constant(333, "default-b"));
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat1", 4), somewhere, berth).rpm, 111.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat2", 5), somewhere, berth).rpm, 200.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat3", 4), somewhere, berth).rpm, 333.0);
+    EXPECT_EQ(p.counters().swaps.load(), 2u);
+    // A vessel that gets a model of its own leaves the default.
+    p.offer("boat3", constant(303, "three"));
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat3", 5), somewhere, berth).rpm, 303.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat4", 0), somewhere, berth).rpm, 333.0);
+    EXPECT_EQ(p.counters().vessel_models.load(), 3u);
+    EXPECT_EQ(offers, 3);
+}
+
+TEST(ann_policy, a_vessel_model_without_a_default_leaves_the_others_at_rpm_0)
+{
+    ctl::ann_policy p({}, nullptr);
+    p.offer("boat2", constant(200, "two"));
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat2", 0), somewhere, berth).rpm, 200.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat1", 0), somewhere, berth).rpm, 0.0);
+    EXPECT_EQ(p.counters().no_model.load(), 1u);
+    EXPECT_EQ(p.model_for("boat1"), nullptr);
+    EXPECT_NE(p.summary().find("model none; vessel models 1"), std::string::npos) << p.summary();
+}
+
+TEST(model_loader, an_update_for_one_vessel_is_offered_for_that_vessel)
+{
+    ctl::ann_policy p({}, constant(400, "default"));
+    ctl::model_loader loader(p);
+    loader.submit(ann::to_text(constant_model(0, 222)), "two", 5, "boat2");
+    ASSERT_TRUE(loader.wait_idle(5s));
+    EXPECT_EQ(p.newest("boat2")->version, 5u);
+    EXPECT_EQ(p.newest()->id, "default");
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat2", 0), somewhere, berth).rpm, 222.0);
+    EXPECT_DOUBLE_EQ(p.decide(step_of("boat1", 0), somewhere, berth).rpm, 400.0);
 }

@@ -1,14 +1,19 @@
 #pragma once
 // The ANN controller's policy: ShipState (+ DockingGoal) → the network's ShipCommand, clamped to
-// the ship's actuator limits, with a model that can be replaced while runs go on.
+// the ship's actuator limits, with models that can be replaced while runs go on.
+//
+// Models by vessel. A vessel with a model of its own is answered by it; every other vessel by the
+// default model (vessel id "", e.g. --model FILE). A vessel's own model wins over the default.
 //
 // Hot swap. offer() (any thread; the ModelUpdate worker calls it) only parks a validated model;
-// the swap happens at the start of the next command(), so every step is answered entirely by
-// one model — the one before or the one after — and no step waits for parsing. The model that
-// was replaced is freed by the next offer() or by the destructor, not on the hot path.
+// the swap happens at the start of the next command() of a vessel the model is for, so every step
+// is answered entirely by one model — the one before or the one after — and no step waits for
+// parsing. A model that was replaced is freed by the next offer() or by the destructor, not on
+// the hot path.
 //
 // Threads: command()/command_at() are called by commander_node one at a time (under its mutex,
-// on Cyclone's receive thread or the node's loop thread); offer() and counters() from any thread.
+// on Cyclone's receive thread or the node's loop thread); offer(), the model queries and
+// counters() from any thread.
 
 #include "harbour/commander/commander_node.hpp"
 #include "harbour/controller/controller_model.hpp"
@@ -16,6 +21,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -40,8 +47,14 @@ struct policy_counters {
     std::atomic<std::uint64_t> incomplete{0}; // state lacks a quantity the model needs → rpm 0
     std::atomic<std::uint64_t> no_model{0}; // states that came before any model → rpm 0
     std::atomic<std::uint64_t> non_finite{0}; // network gave NaN/inf → FAULT
-    std::atomic<std::uint64_t> swaps{0}; // models taken into use after the first
+    // A vessel's model replaced by another between two of its steps (its first model is not a
+    // swap; a new default model counts once for each vessel it reaches).
+    std::atomic<std::uint64_t> swaps{0};
+    std::atomic<std::uint64_t> vessel_models{0}; // vessels with a model of their own
 };
+
+// Models given at start for single vessels (--model ID=FILE), by vessel id.
+using vessel_models = std::map<std::string, std::shared_ptr<const controller_model>, std::less<>>;
 
 // What is known about the state being answered, beyond its values (commander::step_info).
 struct step_context {
@@ -57,25 +70,41 @@ struct step_context {
 
 class ann_policy : public commander::policy {
 public:
-    // `initial` may be null: states before the first model are answered with rpm 0, rudder 0.
-    ann_policy(policy_options options, std::shared_ptr<const controller_model> initial);
+    // `initial` is the default model and may be null: a vessel with no model of its own and no
+    // default is answered with rpm 0, rudder 0. `own`: models for single vessels (no null).
+    ann_policy(policy_options options, std::shared_ptr<const controller_model> initial,
+        vessel_models own = {});
 
-    // The policy proper. command() is the context-free form (lockstep assumptions: never stale).
+    // The policy proper. command() is the context-free form (lockstep assumptions: never stale;
+    // vessel "": the default model).
     dynamics::command command(const dynamics::state& s, const guidance::docking_goal& g) override;
     dynamics::command command_at(const commander::step_info& info, const dynamics::state& s,
         const guidance::docking_goal& g) override;
     dynamics::command decide(
         const step_context& ctx, const dynamics::state& s, const guidance::docking_goal& g);
 
-    // Parks a validated model to be taken into use before the next step. Thread-safe.
-    void offer(std::shared_ptr<const controller_model> m);
+    // Parks a validated model for `vessel` ("" the default model) to be taken into use before
+    // that vessel's next step (the default's: before the next step of every vessel without a
+    // model of its own). Thread-safe; calls the on_offer() function after parking.
+    void offer(std::shared_ptr<const controller_model> m) { offer({}, std::move(m)); }
+    void offer(std::string_view vessel, std::shared_ptr<const controller_model> m);
+    // Called on the offering thread after every offer(), outside the policy's lock (the
+    // controller node wakes its loop to announce the model). Before the first offer().
+    void on_offer(std::function<void()> fn) { on_offer_ = std::move(fn); }
 
-    // The model in force or parked last (null before any): what a newer update is compared
-    // with. Thread-safe.
-    std::shared_ptr<const controller_model> newest() const;
+    // The newest model of one vessel id ("" the default), in force or parked (null before any):
+    // what a newer update for that id is compared with. Thread-safe.
+    std::shared_ptr<const controller_model> newest(std::string_view vessel = {}) const;
+    // The model that answers `vessel`'s next step: its own newest, else the default's newest
+    // (null: none). "" gives the default's. Thread-safe.
+    std::shared_ptr<const controller_model> model_for(std::string_view vessel) const;
+    // The vessel ids with a model of their own, sorted. Thread-safe.
+    std::vector<std::string> vessels_with_models() const;
 
     const policy_counters& counters() const { return counters_; }
-    std::string summary() const;
+    // `vessel`: whose model the summary names ("" the default model, for a controller serving
+    // every vessel).
+    std::string summary(std::string_view vessel = {}) const;
 
 private:
     struct vessel_memory {
@@ -84,16 +113,24 @@ private:
         bool stale = false; // the last answer was a stale-state rpm 0
         bool incomplete = false; // the last answer was an incomplete-state rpm 0
         std::uint32_t run_id = 0;
+        // The model answering this vessel (its own or the default), and offers_ when it was
+        // chosen: a later offer() makes the next step look again.
+        std::shared_ptr<const controller_model> model;
+        std::uint64_t seen_offers = 0;
     };
     vessel_memory& memory(std::string_view vessel);
-    void take_pending(const step_context& ctx);
+    void take_offered(const step_context& ctx, vessel_memory& mem);
+    // Under models_mutex_: the slot of one vessel id ("" the default), null if none.
+    const std::shared_ptr<const controller_model>* slot_locked(std::string_view vessel) const;
 
     policy_options opt_;
-    std::shared_ptr<const controller_model> current_; // only the hot path touches it
-    mutable std::mutex pending_mutex_;
-    std::shared_ptr<const controller_model> pending_; // parked, or the retired one to free
-    std::shared_ptr<const controller_model> newest_; // under pending_mutex_
-    std::atomic<bool> has_pending_{false};
+    mutable std::mutex models_mutex_;
+    // Under models_mutex_: the newest model by vessel id ("" the default), and the models steps
+    // stopped using, kept so that the hot path never frees one (the next offer() does).
+    std::map<std::string, std::shared_ptr<const controller_model>, std::less<>> models_;
+    std::vector<std::shared_ptr<const controller_model>> retired_;
+    std::atomic<std::uint64_t> offers_{1}; // bumped by every offer(); 1: the models at start
+    std::function<void()> on_offer_;
     std::vector<vessel_memory> vessels_; // hot path only
     bool warned_no_model_ = false;
     policy_counters counters_;

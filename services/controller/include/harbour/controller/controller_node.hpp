@@ -3,6 +3,12 @@
 // docking check, DOCKED/FAULT RunEvents) whose policy is the trained network (ann_policy), plus
 // the ModelUpdate reader that swaps models between steps (model_updates). ShipCommands and
 // RunEvents carry source COMMANDER_ANN and origin options.commander.name.
+//
+// Its Presence names the model that answers the next step of what it serves — the default
+// model, or for a controller serving one vessel that vessel's — as soon as the model is taken
+// (parked after its checks), so that `harbour train --publish` sees it arrive. The policy only
+// wakes the loop (a guard condition, from the ModelUpdate worker); the loop thread announces,
+// so no step ever waits for a Presence write.
 
 #include "harbour/commander/commander_node.hpp"
 #include "harbour/controller/ann_policy.hpp"
@@ -20,8 +26,10 @@ struct controller_options {
 
 class controller_node {
 public:
-    // `initial` may be null (the model then comes by ModelUpdate). Throws dds::error.
-    controller_node(controller_options options, std::shared_ptr<const controller_model> initial);
+    // `initial` (the default model) may be null (the model then comes by ModelUpdate); `own`:
+    // models for single vessels. Throws dds::error.
+    controller_node(controller_options options, std::shared_ptr<const controller_model> initial,
+        vessel_models own = {});
     ~controller_node();
     controller_node(const controller_node&) = delete;
     controller_node& operator=(const controller_node&) = delete;
@@ -37,8 +45,13 @@ public:
     std::string summary() const;
 
 private:
+    // On the loop thread, under the node's lock: the model in force into the Presence.
+    void announce_model();
+
+    std::string vessel_; // the one vessel served; empty: every vessel
     ann_policy* policy_; // owned by node_
     std::unique_ptr<commander::commander_node> node_;
+    std::unique_ptr<dds::guard_condition> model_changed_; // the policy took a model
     std::unique_ptr<model_updates> updates_; // destroyed before node_ (it uses the policy)
 };
 

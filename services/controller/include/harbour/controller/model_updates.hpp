@@ -2,13 +2,20 @@
 // ModelUpdate → a model in force, off the hot path.
 //
 // model_loader (no DDS): a worker thread that parses and validates submitted model texts in
-// order and offers each good one to the policy; a bad one is logged and counted, and the model
-// in force stays. model_updates: the ModelUpdate reader (TRANSIENT_LOCAL, so a controller that
-// starts after the trainer published still gets the model) feeding a model_loader with the
-// updates that are for this controller's vessel and newer than what it has.
+// order and offers each good one to the policy, for the vessel id it came with; a bad one is
+// logged and counted, and the model in force stays. model_updates: the ModelUpdate reader
+// (TRANSIENT_LOCAL, KEEP_LAST 1 per vessel id, so a controller that starts after the trainer
+// published still gets the models) feeding a model_loader with the updates it takes, when newer
+// than what it has for that vessel id.
 //
-// "Newer": another model_id than the newest model seen, or the same model_id with a higher
-// version. A file model given with --model counts as (its file name, version 0).
+// Which updates: vessel_id "" is the default model (every vessel without one of its own). A
+// controller serving every vessel takes every update, as the model of its vessel id; one serving
+// vessel V takes V's and the default (V's own wins when it answers V) and counts the rest as
+// "other vessel".
+//
+// "Newer", per vessel id: another model_id than the newest model seen for that id, or the same
+// model_id with a higher version. A file model counts as (its file name, version 0): --model FILE
+// for the default, --model ID=FILE for vessel ID.
 
 #include "harbour/controller/ann_policy.hpp"
 #include "harbour/dds/dds.hpp"
@@ -18,6 +25,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -37,8 +45,9 @@ public:
     model_loader(const model_loader&) = delete;
     model_loader& operator=(const model_loader&) = delete;
 
-    // Queues a model text; returns at once. Thread-safe.
-    void submit(std::string json_text, std::string model_id, std::uint32_t version);
+    // Queues a model text for `vessel` ("" the default model); returns at once. Thread-safe.
+    void submit(std::string json_text, std::string model_id, std::uint32_t version,
+        std::string vessel = {});
     // Blocks until every submitted text was handled (tests); false on timeout.
     bool wait_idle(std::chrono::milliseconds timeout);
 
@@ -46,7 +55,7 @@ public:
 
 private:
     struct job {
-        std::string text, id;
+        std::string text, id, vessel;
         std::uint32_t version = 0;
     };
     void work();
@@ -69,7 +78,8 @@ struct update_counters {
 
 class model_updates {
 public:
-    // `vessel` empty: updates for every vessel are taken (one model for all). Throws dds::error.
+    // `vessel` empty: updates for every vessel id are taken, a model per id; else V's and the
+    // default's. Throws dds::error.
     model_updates(const dds::participant& pp, std::string vessel, ann_policy& policy);
 
     // Attach this to the commander's loop (commander_node::attach) with on_trigger.
@@ -87,10 +97,13 @@ private:
     dds::topic<harbour_msg_ModelUpdate> topic_;
     dds::reader<harbour_msg_ModelUpdate> reader_;
     dds::read_condition condition_;
-    // The newest (model_id, version) seen: the initial model, or the last update queued.
-    bool have_known_ = false;
-    std::string known_id_;
-    std::uint32_t known_version_ = 0;
+    // The newest (model_id, version) seen per vessel id ("" the default): the models at start,
+    // or the last update queued.
+    struct known_model {
+        std::string id;
+        std::uint32_t version = 0;
+    };
+    std::map<std::string, known_model, std::less<>> known_;
     update_counters counters_;
     model_loader loader_; // last: its worker stops before the rest goes
 };
