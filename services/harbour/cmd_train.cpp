@@ -20,9 +20,13 @@
 #include "harbour/config/ship_file.hpp"
 #include "harbour/dataset/dataset.hpp"
 #include "harbour/dds/dds.hpp"
+#include "harbour/node/convert.hpp"
+#include "harbour/node/presence.hpp"
+#include "harbour/protocol/peers.hpp"
 
 #include <cxxopts.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -127,7 +131,8 @@ train_config parse_options(int argc, char** argv)
         ("quiet", "no progress line on stderr")
         ("publish", "also send the model as a ModelUpdate (DDS) to running controllers")
         ("domain", "--publish: DDS domain id 0..232", cxxopts::value<std::string>())
-        ("vessel", "--publish: vessel the model is for",
+        ("vessel", "--publish: vessel the model is for ('': every vessel without a model of its "
+         "own)",
          cxxopts::value<std::string>()->default_value("boat1"))
         ("model-id", "--publish: model id (default: the --out file name without .json)",
          cxxopts::value<std::string>())
@@ -247,9 +252,10 @@ train_config parse_options(int argc, char** argv)
         }
         c.domain
             = static_cast<int>(hc::parse_integer(flag_value(args, "domain"), "--domain", 0, 232));
+        // "" is the default model: every vessel without a model of its own.
         c.vessel = flag_value(args, "vessel");
-        if (c.vessel.empty() || c.vessel.size() > 31) {
-            throw input_error("--vessel must be 1..31 characters");
+        if (c.vessel.size() > 31) {
+            throw input_error("--vessel must be at most 31 characters ('' is every vessel)");
         }
         c.model_id = args.count("model-id") ? flag_value(args, "model-id")
                                             : std::filesystem::path(c.out).stem().string();
@@ -530,10 +536,64 @@ void write_grid_csv(const std::filesystem::path& path, const std::vector<ann::ev
     }
 }
 
+// Whom a ModelUpdate for `vessel` is for, in messages ("" is the default model).
+std::string update_scope(const std::string& vessel)
+{
+    return vessel.empty() ? std::string("every vessel") : vessel;
+}
+
+// "controller 'controller' (every vessel) has 'calm' v3", from its Presence.
+std::string describe_controller(const harbour::protocol::presence& p)
+{
+    std::string s = "controller '" + p.name + "' ("
+        + (p.vessel.empty() ? std::string("every vessel") : "vessel '" + p.vessel + "'") + ") has ";
+    s += p.model_id.empty() ? std::string("no model")
+                            : "'" + p.model_id + "' v" + std::to_string(p.model_version);
+    return s;
+}
+
+// The trainer on the domain for --publish: a node whose loop waits, a latched ModelUpdate
+// writer, and a Presence (role trainer) whose peer table shows every controller's model in force.
+struct model_publisher {
+    harbour::dds::node n;
+    harbour::dds::topic<harbour_msg_ModelUpdate> topic;
+    harbour::dds::writer<harbour_msg_ModelUpdate> writer;
+    harbour::node::presence_link presence;
+
+    model_publisher(dds_domainid_t domain, const std::string& vessel)
+        : n(domain)
+        , topic(n.pp())
+        , writer(n.pp(), topic, harbour::dds::qos::latched())
+        , presence(
+              n, "train", harbour::protocol::role_bit(harbour::protocol::role::trainer), vessel)
+    {
+        // A reader matching (or leaving) wakes the loop; reading the status resets it.
+        n.on_status(
+            writer, DDS_PUBLICATION_MATCHED_STATUS, [this] { (void)writer.publication_matched(); });
+    }
+    ~model_publisher() { n.close(); } // no handler runs while the members go
+    model_publisher(const model_publisher&) = delete;
+    model_publisher& operator=(const model_publisher&) = delete;
+
+    // The controllers (announced commanders) among the participants of the matched readers.
+    std::vector<const harbour::protocol::presence*> matched_controllers() const
+    {
+        std::vector<const harbour::protocol::presence*> out;
+        for (const auto& id : harbour::node::to_peers(writer.matched_reader_participants())) {
+            const auto* p = presence.peers().find(id);
+            if (p != nullptr && p->has(harbour::protocol::role::commander)
+                && std::find(out.begin(), out.end(), p) == out.end()) {
+                out.push_back(p);
+            }
+        }
+        return out;
+    }
+};
+
 // Sends the model file's text as a ModelUpdate (latched: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1)
-// and stays until a reader acknowledged it or the wait ran out: the writer's durability lasts
-// only as long as this process, so leaving at once could lose the update. Returns the number of
-// readers that had matched.
+// and stays until a controller's Presence names it as its model in force, or the wait ran out:
+// the writer's durability lasts only as long as this process, so leaving before a controller has
+// it could lose the update. Returns the number of readers that had matched.
 std::size_t publish_model(const train_config& c, const ann::model& m)
 {
     namespace hd = harbour::dds;
@@ -544,9 +604,8 @@ std::size_t publish_model(const train_config& c, const ann::model& m)
         ::setenv("CYCLONEDDS_URI", ("file://" + file).c_str(), 1);
     }
     const std::string text = ann::to_text(m);
-    const hd::participant pp(static_cast<dds_domainid_t>(c.domain));
-    const hd::topic<harbour_msg_ModelUpdate> topic(pp);
-    const hd::writer<harbour_msg_ModelUpdate> writer(pp, topic, hd::qos::latched());
+    model_publisher pub(static_cast<dds_domainid_t>(c.domain), c.vessel);
+    pub.presence.start();
     harbour_msg_ModelUpdate msg{};
     hd::set_string(msg.vessel_id, c.vessel);
     hd::set_string(msg.model_id, c.model_id);
@@ -554,20 +613,54 @@ std::size_t publish_model(const train_config& c, const ann::model& m)
     msg.train_mse = m.metrics.value("train_mse", std::numeric_limits<double>::quiet_NaN());
     msg.test_mse = m.metrics.value("test_mse", std::numeric_limits<double>::quiet_NaN());
     msg.model_json = const_cast<char*>(text.c_str());
-    writer.write(msg);
-    const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(c.publish_wait_s));
-    if (!writer.wait_for_readers(1, wait)) {
-        throw std::runtime_error("--publish: no ModelUpdate reader matched on domain "
-            + std::to_string(c.domain) + " within " + format_duration(c.publish_wait_s)
-            + " (is harbour-controller running there?); the model file " + c.out + " is written");
+    pub.writer.write(msg);
+    // A controller announces the model that answers its next step once the update passed its
+    // checks (docs/controller.md): a matched controller whose Presence names this model_id and
+    // version is the receipt. The loop wakes on every Presence and every match change: no sleep.
+    const auto taken = [&] {
+        for (const auto* p : pub.matched_controllers()) {
+            if (p->model_id == c.model_id && p->model_version == c.model_version) {
+                return true;
+            }
+        }
+        return false;
+    };
+    const auto deadline = hd::node::clock::now()
+        + std::chrono::duration_cast<hd::node::clock::duration>(
+            std::chrono::duration<double>(c.publish_wait_s));
+    if (pub.n.run_until(taken, deadline)) {
+        return pub.writer.publication_matched().current_count;
     }
-    // A reader that matched but has not answered a heartbeat yet is not waited for by
-    // dds_wait_for_acks (Cyclone skips readers that never acknowledged), so give the historical
-    // sample time to reach it (a few heartbeat periods) before waiting for the acknowledgements.
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    writer.wait_for_acks(wait);
-    return writer.publication_matched().current_count;
+    const std::string within = " within " + format_duration(c.publish_wait_s);
+    const std::string written = "; the model file " + c.out + " is written";
+    const std::string update = "ModelUpdate '" + c.model_id + "' v"
+        + std::to_string(c.model_version) + " for " + update_scope(c.vessel);
+    auto lock = pub.n.lock();
+    if (pub.writer.publication_matched().current_count == 0) {
+        throw std::runtime_error("--publish: no ModelUpdate reader matched on domain "
+            + std::to_string(c.domain) + within + " (is harbour-controller running there?)"
+            + written);
+    }
+    const auto controllers = pub.matched_controllers();
+    if (controllers.empty()) {
+        throw std::runtime_error("--publish: a ModelUpdate reader matched on domain "
+            + std::to_string(c.domain) + ", but no controller announced taking " + update + within
+            + written);
+    }
+    std::string which;
+    bool serves_every_vessel = false;
+    for (const auto* p : controllers) {
+        which += (which.empty() ? "" : "; ") + describe_controller(*p);
+        serves_every_vessel = serves_every_vessel || p->vessel.empty();
+    }
+    // A controller serving every vessel keeps a vessel's model beside its default one and
+    // announces the default: it cannot show a model for one vessel.
+    const std::string hint = serves_every_vessel && !c.vessel.empty()
+        ? " (a controller serving every vessel announces its default model only: --vessel '' "
+          "publishes one)"
+        : "";
+    throw std::runtime_error("--publish: " + update + " matched on domain "
+        + std::to_string(c.domain) + " but was not taken" + within + ": " + which + hint + written);
 }
 
 int run_train(int argc, char** argv)
@@ -718,8 +811,8 @@ int run_train(int argc, char** argv)
         const std::size_t readers = publish_model(c, model);
         std::printf("published: ModelUpdate '%s' v%u for %s (%zu bytes) on domain %d, %zu "
                     "reader(s)\n",
-            c.model_id.c_str(), c.model_version, c.vessel.c_str(), ann::to_text(model).size(),
-            c.domain, readers);
+            c.model_id.c_str(), c.model_version, update_scope(c.vessel).c_str(),
+            ann::to_text(model).size(), c.domain, readers);
     }
     return harbour::common::exit_ok;
 }

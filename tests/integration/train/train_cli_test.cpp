@@ -1,7 +1,7 @@
 // `harbour train` as a user runs it: the real binary on a log written by the real logstore
 // writer. Checks the model file, the report, the grid and its thread-count independence, that
-// every bad input is one line on stderr with exit status 2, and --publish (a test-side reader on
-// loopback, domains 61–62).
+// every bad input is one line on stderr with exit status 2, and --publish (a test-side controller
+// on loopback, domains 61–63).
 
 #include "cli_run.hpp"
 #include "harbour/ann/model.hpp"
@@ -12,11 +12,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -89,6 +94,90 @@ protected:
     }
 
     fs::path dir_;
+};
+
+// Plays a harbour-controller for --publish with the DDS layer alone: a latched ModelUpdate
+// reader, and a Presence (role commander) naming the model it has. With `takes` it names an
+// update's model as soon as the update is here, as the controller does once the model passed its
+// checks; otherwise it keeps naming `has_id` v`has_version`. Its thread is joined by finish() or
+// the destructor, whatever the test did.
+class fake_controller {
+public:
+    struct update {
+        std::string vessel, id, text;
+        std::uint32_t version = 0;
+        double test_mse = 0;
+    };
+
+    fake_controller(int domain, const std::string& name, const std::string& vessel, bool takes,
+        const std::string& has_id = "", std::uint32_t has_version = 0)
+        : pp_(domain)
+        , t_update_(pp_)
+        , t_presence_(pp_)
+        , r_update_(pp_, t_update_, harbour::dds::qos::latched())
+        , w_presence_(pp_, t_presence_, harbour::dds::qos::presence())
+        , c_update_(r_update_)
+        , ws_(pp_)
+        , takes_(takes)
+    {
+        namespace hd = harbour::dds;
+        dds_guid_t g{};
+        hd::check(dds_get_guid(pp_.handle(), &g), "dds_get_guid");
+        std::copy(std::begin(g.v), std::end(g.v), std::begin(presence_.participant));
+        hd::set_string(presence_.name, name);
+        presence_.roles = harbour_msg_ROLE_COMMANDER;
+        hd::set_string(presence_.vessel_id, vessel);
+        hd::set_string(presence_.model_id, has_id);
+        presence_.model_version = has_version;
+        w_presence_.write(presence_);
+        ws_.attach(c_update_, 1);
+        thread_ = std::thread([this] { loop(); });
+    }
+    ~fake_controller() { finish(); }
+    fake_controller(const fake_controller&) = delete;
+    fake_controller& operator=(const fake_controller&) = delete;
+
+    // Stops the thread; what it received.
+    const std::vector<update>& finish()
+    {
+        stop_ = true;
+        if (thread_.joinable()) {
+            thread_.join();
+        }
+        return updates_;
+    }
+
+private:
+    void loop()
+    {
+        namespace hd = harbour::dds;
+        while (!stop_) {
+            ws_.wait(std::chrono::milliseconds(20));
+            r_update_.take_each([&](const harbour_msg_ModelUpdate& u, const dds_sample_info_t&) {
+                updates_.push_back(update{std::string(hd::get_string(u.vessel_id)),
+                    std::string(hd::get_string(u.model_id)),
+                    u.model_json != nullptr ? u.model_json : "", u.version, u.test_mse});
+                if (takes_) {
+                    hd::set_string(presence_.model_id, updates_.back().id);
+                    presence_.model_version = u.version;
+                    w_presence_.write(presence_);
+                }
+            });
+        }
+    }
+
+    harbour::dds::participant pp_;
+    harbour::dds::topic<harbour_msg_ModelUpdate> t_update_;
+    harbour::dds::topic<harbour_msg_Presence> t_presence_;
+    harbour::dds::reader<harbour_msg_ModelUpdate> r_update_;
+    harbour::dds::writer<harbour_msg_Presence> w_presence_;
+    harbour::dds::read_condition c_update_;
+    harbour::dds::waitset ws_;
+    bool takes_;
+    harbour_msg_Presence presence_{};
+    std::vector<update> updates_; // the thread's until finish()
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
 };
 
 } // namespace
@@ -293,35 +382,41 @@ TEST_F(TrainCli, bad_input_is_one_line_and_exit_2)
 
 TEST_F(TrainCli, publish_sends_the_model_file_as_a_model_update)
 {
-    namespace hd = harbour::dds;
     write_log(path("log.db"), 3, 60);
-    const hd::participant pp(61);
-    const hd::topic<harbour_msg_ModelUpdate> topic(pp);
-    const hd::reader<harbour_msg_ModelUpdate> reader(pp, topic, hd::qos::latched());
+    fake_controller controller(61, "controller", "boat7", true);
     const auto r = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--epochs",
         "5", "--layers", "1", "--width", "3", "--out", path("dock-a.json").string(), "--publish",
         "--domain", "61", "--vessel", "boat7", "--model-version", "42", "--quiet"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_THAT(r.out, HasSubstr("published: ModelUpdate 'dock-a' v42 for boat7"));
-    // The trainer waited for our acknowledgement before it exited: the sample is here.
-    std::vector<std::string> texts;
-    std::string vessel, id;
-    std::uint32_t version = 0;
-    double test_mse = 0;
-    reader.take_each([&](const harbour_msg_ModelUpdate& u, const dds_sample_info_t&) {
-        texts.emplace_back(u.model_json != nullptr ? u.model_json : "");
-        vessel = std::string(hd::get_string(u.vessel_id));
-        id = std::string(hd::get_string(u.model_id));
-        version = u.version;
-        test_mse = u.test_mse;
-    });
-    ASSERT_EQ(texts.size(), 1u);
-    EXPECT_EQ(texts[0], slurp(path("dock-a.json"))); // the file, byte for byte
-    EXPECT_EQ(vessel, "boat7");
-    EXPECT_EQ(id, "dock-a");
-    EXPECT_EQ(version, 42u);
-    const auto m = harbour::ann::parse_model(texts[0], "update");
-    EXPECT_EQ(test_mse, m.metrics.at("test_mse").get<double>());
+    // The trainer waited until our Presence named the model before it exited: the sample is
+    // here.
+    const auto& updates = controller.finish();
+    ASSERT_EQ(updates.size(), 1u);
+    EXPECT_EQ(updates[0].text, slurp(path("dock-a.json"))); // the file, byte for byte
+    EXPECT_EQ(updates[0].vessel, "boat7");
+    EXPECT_EQ(updates[0].id, "dock-a");
+    EXPECT_EQ(updates[0].version, 42u);
+    const auto m = harbour::ann::parse_model(updates[0].text, "update");
+    EXPECT_EQ(updates[0].test_mse, m.metrics.at("test_mse").get<double>());
+}
+
+TEST_F(TrainCli, publish_to_a_controller_that_keeps_its_model_names_it)
+{
+    write_log(path("log.db"), 3, 60);
+    fake_controller controller(63, "ctl-b", "boat1", false, "old", 3);
+    const auto r = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--epochs",
+        "2", "--layers", "1", "--width", "3", "--out", path("m.json").string(), "--publish",
+        "--domain", "63", "--model-version", "7", "--publish-wait", "3", "--quiet"});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_THAT(r.err,
+        HasSubstr("ModelUpdate 'm' v7 for boat1 matched on domain 63 but was not "
+                  "taken within 3s: controller 'ctl-b' (vessel 'boat1') has 'old' "
+                  "v3"));
+    EXPECT_THAT(r.err, HasSubstr("the model file " + path("m.json").string() + " is written"));
+    EXPECT_TRUE(fs::exists(path("m.json")));
+    EXPECT_EQ(controller.finish().size(), 1u); // it did receive the update
 }
 
 TEST_F(TrainCli, publish_without_a_controller_fails_but_keeps_the_file)
