@@ -560,8 +560,9 @@ struct model_publisher {
     harbour::dds::writer<harbour_msg_ModelUpdate> writer;
     harbour::node::presence_link presence;
 
-    model_publisher(dds_domainid_t domain, const std::string& vessel)
-        : n(domain)
+    // `config`: the Cyclone configuration ("file://…"; empty: CYCLONEDDS_URI's).
+    model_publisher(dds_domainid_t domain, const std::string& config, const std::string& vessel)
+        : n(domain, config)
         , topic(n.pp())
         , writer(n.pp(), topic, harbour::dds::qos::latched())
         , presence(
@@ -597,14 +598,16 @@ struct model_publisher {
 std::size_t publish_model(const train_config& c, const ann::model& m)
 {
     namespace hd = harbour::dds;
-    // Loopback only (DESIGN.md §11): our own config unless the caller chose one.
+    // Loopback only (DESIGN.md §11): our own config unless the caller chose one; pinned on our
+    // participant, not through the environment.
+    std::string config;
     if (std::getenv("CYCLONEDDS_URI") == nullptr) {
-        const std::string file = harbour::config::find_share_file(
-            "dds/cyclonedds-loopback.xml", harbour::cli::executable_dir());
-        ::setenv("CYCLONEDDS_URI", ("file://" + file).c_str(), 1);
+        config = "file://"
+            + harbour::config::find_share_file(
+                "dds/cyclonedds-loopback.xml", harbour::cli::executable_dir());
     }
     const std::string text = ann::to_text(m);
-    model_publisher pub(static_cast<dds_domainid_t>(c.domain), c.vessel);
+    model_publisher pub(static_cast<dds_domainid_t>(c.domain), config, c.vessel);
     pub.presence.start();
     harbour_msg_ModelUpdate msg{};
     hd::set_string(msg.vessel_id, c.vessel);
