@@ -30,6 +30,15 @@ using steady = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr auto announce_timeout = 15s;
+// Appended to the Cyclone configuration of every process of a session. A participant's lease is
+// how long the others keep it while they hear nothing from it, and it is mutual: a logger that
+// stalls (stopped, swapped out, a slow disk) must keep the others as much as they must keep it.
+// With Cyclone's 10 s a stall of more than 10 s drops the logger with what it had not yet
+// received; with 60 s the plant holds the run while the logger's Presence is not alive, every
+// sample waits in the writers' histories, and the run goes on when it runs again. A child that
+// dies is seen at once anyway (its pidfd), and ends the session whatever the lease.
+constexpr const char* session_lease_xml
+    = "<Discovery><LeaseDuration>60 s</LeaseDuration></Discovery>";
 
 } // namespace
 
@@ -155,7 +164,7 @@ cosim_session::cosim_session(session_options options)
     s.hull = scenario::hull_from_ship(ship);
 
     const std::string dds_config = config::find_share_file("dds/cyclonedds-loopback.xml", bin);
-    const std::string uri = "file://" + dds_config;
+    const std::string uri = "file://" + dds_config + "," + session_lease_xml;
 
     s.signals = std::make_unique<dds::shutdown_signals>();
     client::client_options co;

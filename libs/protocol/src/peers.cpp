@@ -164,6 +164,29 @@ liveness peer_table::status(const peer_id& id) const
     return alive.value_or(true) ? liveness::alive : liveness::not_alive;
 }
 
+std::vector<peer_id> peer_table::stalled() const
+{
+    std::vector<peer_id> out;
+    for (std::size_t i = 0; i < peers_.size(); ++i) {
+        if (!alive_[i] && peers_[i].roles != role_bit(role::monitor)
+            && status(peers_[i].id) == liveness::not_alive) {
+            out.push_back(peers_[i].id);
+        }
+    }
+    return out;
+}
+
+std::optional<peer_id> peer_table::stalled_of(role r, std::string_view vessel) const
+{
+    for (const auto& id : stalled()) {
+        const presence* p = find(id);
+        if (p != nullptr && p->has(r) && p->serves(vessel)) {
+            return id;
+        }
+    }
+    return std::nullopt;
+}
+
 std::string peer_table::describe(const peer_id& id) const
 {
     if (const presence* p = find(id)) {

@@ -262,6 +262,10 @@ void plant_vessel::try_begin(wall_time now, actions& out)
         return;
     }
     participants_ = std::move(r);
+    if (held_) {
+        held_ = false;
+        counters_.held_s += to_seconds(now - held_since_);
+    }
     publish_event(run_id_, event_kind::started, "", out);
     ph_ = phase::waiting;
     publish_state_and_wait(now, out);
@@ -470,7 +474,10 @@ wall_time plant_vessel::next_rt_step() const
 }
 
 // During a lockstep run: a recorder that is not alive holds the step timeout; one that is gone
-// ends the run (what it missed is lost).
+// ends the run (what it missed is lost). Any other participant matched with us that is not alive
+// (a stopped process, or a dead one DDS has not timed out yet) holds it too, for its reliable
+// readers hold our writers and our answerers' back; once it is gone the run goes on. Only the
+// run's own answerers never hold it: a silent commander is what the step timeout is for.
 void plant_vessel::watch_participants(wall_time now, actions& out)
 {
     if (ph_ != phase::waiting && ph_ != phase::realtime) {
@@ -491,6 +498,15 @@ void plant_vessel::watch_participants(wall_time now, actions& out)
                     peers_.describe(id), k_),
                 now, out);
             return;
+        }
+    }
+    if (not_alive.empty()) {
+        for (const auto& id : peers_.stalled()) {
+            if (std::find(participants_.answerers.begin(), participants_.answerers.end(), id)
+                == participants_.answerers.end()) {
+                not_alive = peers_.describe(id);
+                break;
+            }
         }
     }
     if (ph_ == phase::realtime) {
@@ -582,8 +598,24 @@ void plant_vessel::on_tick(wall_time now, actions& out)
                 fmt::format("{} run {}: still waiting for {}", vessel_, run_id_, last_missing_));
         }
         if (ph_ == phase::discovering && now >= deadline_) {
+            // A process of a waited-for role that is there but not running (stopped, hung) is
+            // waited for as long as DDS keeps it: the run starts when it runs again.
+            for (const role r : settings_.wait_for) {
+                if (const auto id = peers_.stalled_of(r, vessel_)) {
+                    if (!held_) {
+                        held_ = true;
+                        held_since_ = now;
+                        ++counters_.holds;
+                        out.log(log_level::warn,
+                            fmt::format("{} run {}: held before step 0: {} not alive", vessel_,
+                                run_id_, peers_.describe(*id)));
+                    }
+                    deadline_ = now + seconds(1.0);
+                    return;
+                }
+            }
             end_run(true, event_kind::aborted,
-                fmt::format("not ready within {}: no {}",
+                fmt::format("not ready within {}: waiting for {}",
                     fmt_s(std::max(rc_.step_timeout_s, settings_.min_discovery_timeout_s)),
                     last_missing_),
                 now, out);

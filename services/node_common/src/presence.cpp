@@ -25,6 +25,21 @@ presence_link::presence_link(
     mine_.roles = roles;
     mine_.vessel = std::move(vessel);
     node_.on_trigger(readable_, [this] { take_presence(); });
+    // The same Presence again every refresh_period. A process that stopped running (SIGSTOP,
+    // a hang) loses its writer's liveliness within the lease and is held for as not alive; DDS
+    // does not report the liveliness back when it runs again, but its next sample does.
+    node_.on_timer(
+        [this](std::chrono::steady_clock::time_point now) {
+            if (started_ && now >= next_refresh_) {
+                announce();
+            }
+        },
+        [this]() -> std::optional<std::chrono::steady_clock::time_point> {
+            if (!started_) {
+                return std::nullopt;
+            }
+            return next_refresh_;
+        });
     node_.on_liveliness(
         reader_, [this](const dds_liveliness_changed_status_t& st) { on_liveliness(st); });
 }
@@ -71,6 +86,7 @@ void presence_link::announce()
     // Written at once, not through the outbox: the sample points into buffer_, which the next
     // announcement rewrites. A KEEP_LAST writer never waits for room, so this cannot block.
     writer_.write(m);
+    next_refresh_ = std::chrono::steady_clock::now() + refresh_period;
 }
 
 void presence_link::start()
@@ -122,9 +138,11 @@ void presence_link::take_presence()
                     writers_.emplace_back(info.publication_handle, id);
                 }
                 table_.announce(to_domain(m));
-            } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
-                table_.remove(id);
-            } else if (info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) {
+            } else {
+                // Disposed (a clean exit, or DDS giving up on a writer that lost liveliness) or
+                // without writers: not alive. Whether it is gone is for our own matches to say:
+                // a dead process's endpoints linger until its lease runs out, and hold our
+                // writers until then.
                 table_.set_alive(id, false);
             }
         });

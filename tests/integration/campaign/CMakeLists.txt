@@ -15,3 +15,8 @@ harbour_add_test(logger_restart_test SOURCES logger_restart_test.cpp
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 target_compile_definitions(logger_restart_test PRIVATE HARBOUR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(logger_restart_test ${campaign_bins})
+
+harbour_add_test(stalled_logger_test SOURCES stalled_logger_test.cpp
+  DEPS harbour::logstore harbour::test_common TIMEOUT 200)
+target_compile_definitions(stalled_logger_test PRIVATE HARBOUR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(stalled_logger_test ${campaign_bins})

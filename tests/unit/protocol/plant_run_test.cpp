@@ -130,7 +130,8 @@ TEST_F(plant_fixture, waits_for_a_late_commander_and_names_the_missing_one_on_ti
     ASSERT_TRUE(e.has_value());
     EXPECT_EQ(e->kind, hp::event_kind::aborted);
     EXPECT_EQ(e->reason,
-        "not ready within 5.0 s: no commander 'controller' for vessel 'boat2' (none announced)");
+        "not ready within 5.0 s: waiting for commander 'controller' for vessel 'boat2' (none "
+        "announced)");
 }
 
 TEST_F(plant_fixture, an_unanswered_state_is_sent_again_with_growing_intervals)
@@ -358,4 +359,67 @@ TEST_F(plant_fixture, real_time_steps_on_the_clock_and_drops_a_stale_command_to_
     clock.advance(0.1);
     plant.on_tick(clock.now, out);
     EXPECT_EQ(counters.stale_commands, stale_before + 1);
+}
+
+TEST_F(plant_fixture, a_dead_reader_that_dds_has_not_timed_out_holds_the_run_until_it_is_gone)
+{
+    w.link_all(); // no role is waited for: the logger is a reader like any other
+    auto plant = make();
+    plant.on_control(start_of(1), clock.now, out);
+    plant.on_command(command_for(last_state(), 0.0, 600.0), clock.now, out);
+    // SIGKILL: its presence writer's liveliness is lost at once, its endpoints linger.
+    w.table.set_alive(w.logger, false);
+    plant.on_peers(clock.now, out);
+    for (int i = 0; i < 40; ++i) {
+        clock.advance(0.25);
+        plant.on_tick(clock.now, out);
+    }
+    EXPECT_FALSE(terminal().has_value()) << "held for 10 s";
+    // DDS times it out: gone; it was no recorder of the run, so the run goes on.
+    w.leave(w.logger);
+    plant.on_peers(clock.now, out);
+    plant.on_command(command_for(last_state(), 0.0, 600.0), clock.now, out);
+    EXPECT_FALSE(terminal().has_value());
+    EXPECT_EQ(last_state().step, 2);
+    // The run's own commander going silent is not a hold: the step timeout ends the run.
+    w.table.set_alive(w.pilot, false);
+    plant.on_peers(clock.now, out);
+    clock.advance(2.01);
+    plant.on_tick(clock.now, out);
+    ASSERT_TRUE(terminal().has_value());
+    EXPECT_EQ(terminal()->reason,
+        "no ShipCommand from 'pilot' for step 2 within 2.0 s (commander 'pilot' not alive)");
+}
+
+TEST_F(plant_fixture, a_stalled_recorder_is_waited_for_before_the_first_state_too)
+{
+    w.link_all();
+    settings.wait_for = {hp::role::logger};
+    w.table.set_alive(w.logger, false); // stopped between two runs
+    auto plant = make();
+    plant.on_control(start_of(1), clock.now, out);
+    for (int i = 0; i < 30; ++i) {
+        clock.advance(1.0);
+        plant.on_tick(clock.now, out);
+    }
+    EXPECT_TRUE(states().empty());
+    EXPECT_FALSE(terminal().has_value()) << "waited 30 s for the stopped logger";
+    // It runs again (its next Presence marks it alive): the run starts.
+    w.table.set_alive(w.logger, true);
+    plant.on_peers(clock.now, out);
+    ASSERT_EQ(states().size(), 1u);
+    EXPECT_NEAR(counters.held_s, 25.0, 1.0) << "held from the discovery deadline (5 s) on";
+    // Gone instead: nothing to wait for, the discovery timeout applies.
+    out.clear();
+    hp::plant_vessel other("boat2", {}, settings, w.table, counters);
+    w.leave(w.logger);
+    auto rc = start_of(2);
+    rc.vessel = "boat2";
+    other.on_control(rc, clock.now, out);
+    clock.advance(5.01);
+    other.on_tick(clock.now, out);
+    ASSERT_TRUE(terminal().has_value());
+    EXPECT_EQ(terminal()->reason,
+        "not ready within 5.0 s: waiting for logger 'logger' (its ShipState reader not matched "
+        "both ways yet)");
 }

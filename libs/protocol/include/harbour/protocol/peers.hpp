@@ -117,6 +117,13 @@ public:
     // A participant a run relies on: alive, announced but not alive (stalled or dying), or gone
     // (no endpoint of ours is matched with it any more).
     liveness status(const peer_id& id) const;
+    // Announced participants that are not alive but still matched with one of our endpoints
+    // (stopped, hung, or dead and not yet timed out by DDS), leaving out monitors (best effort:
+    // they never hold a writer back). Their reliable readers hold our writers' histories.
+    std::vector<peer_id> stalled() const;
+    // A participant of role `r` serving `vessel` that is stalled (see stalled()): the one a run
+    // waiting for that role would get once it runs again. Empty when there is none.
+    std::optional<peer_id> stalled_of(role r, std::string_view vessel) const;
     // "logger 'logger'" (role and name), or the id in hex for an unknown participant.
     std::string describe(const peer_id& id) const;
 

@@ -10,6 +10,7 @@
 #include "harbour/dds/node.hpp"
 #include "harbour/protocol/peers.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -20,6 +21,9 @@ namespace harbour::node {
 
 class presence_link {
 public:
+    // How often the Presence is written again when nothing changed (see the constructor).
+    static constexpr std::chrono::seconds refresh_period{1};
+
     // Creates the Presence topic, writer and reader on the node's participant. Throws
     // dds::error. `roles`: protocol::role_bit() of each role the process plays.
     presence_link(dds::node& n, std::string name, std::uint32_t roles, std::string vessel);
@@ -70,6 +74,7 @@ private:
     std::vector<std::pair<dds_instance_handle_t, protocol::peer_id>> writers_;
     std::vector<harbour_msg_PeerMatch> buffer_;
     bool started_ = false;
+    std::chrono::steady_clock::time_point next_refresh_{};
     dds::topic<harbour_msg_Presence> topic_;
     dds::writer<harbour_msg_Presence> writer_;
     dds::reader<harbour_msg_Presence> reader_;
