@@ -598,8 +598,8 @@ struct model_publisher {
 std::size_t publish_model(const train_config& c, const ann::model& m)
 {
     namespace hd = harbour::dds;
-    // Loopback only (DESIGN.md §11): our own config unless the caller chose one; pinned on our
-    // participant, not through the environment.
+    // Loopback only (docs/dds.md, "Network"): our own config unless the caller chose one;
+    // pinned on our participant, not through the environment.
     std::string config;
     if (std::getenv("CYCLONEDDS_URI") == nullptr) {
         config = "file://"
@@ -651,19 +651,11 @@ std::size_t publish_model(const train_config& c, const ann::model& m)
             + written);
     }
     std::string which;
-    bool serves_every_vessel = false;
     for (const auto* p : controllers) {
         which += (which.empty() ? "" : "; ") + describe_controller(*p);
-        serves_every_vessel = serves_every_vessel || p->vessel.empty();
     }
-    // A controller serving every vessel keeps a vessel's model beside its default one and
-    // announces the default: it cannot show a model for one vessel.
-    const std::string hint = serves_every_vessel && !c.vessel.empty()
-        ? " (a controller serving every vessel announces its default model only: --vessel '' "
-          "publishes one)"
-        : "";
     throw std::runtime_error("--publish: " + update + " matched on domain "
-        + std::to_string(c.domain) + " but was not taken" + within + ": " + which + hint + written);
+        + std::to_string(c.domain) + " but was not taken" + within + ": " + which + written);
 }
 
 int run_train(int argc, char** argv)

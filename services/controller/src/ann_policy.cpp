@@ -17,6 +17,7 @@ ann_policy::ann_policy(
     : opt_(options)
 {
     if (initial) {
+        last_offered_ = initial;
         models_.emplace(std::string(), std::move(initial));
     }
     for (auto& [vessel, m] : own) {
@@ -60,6 +61,7 @@ void ann_policy::offer(std::string_view vessel, std::shared_ptr<const controller
         std::lock_guard lock(models_mutex_);
         retired.swap(retired_);
         const auto it = models_.find(vessel);
+        last_offered_ = m;
         if (it == models_.end()) {
             models_.emplace(std::string(vessel), std::move(m));
             if (!vessel.empty()) {
@@ -73,6 +75,12 @@ void ann_policy::offer(std::string_view vessel, std::shared_ptr<const controller
     if (on_offer_) {
         on_offer_();
     }
+}
+
+std::shared_ptr<const controller_model> ann_policy::last_offered() const
+{
+    std::lock_guard lock(models_mutex_);
+    return last_offered_;
 }
 
 std::shared_ptr<const controller_model> ann_policy::newest(std::string_view vessel) const

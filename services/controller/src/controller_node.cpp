@@ -32,9 +32,12 @@ controller_node::~controller_node()
     updates_.reset();
 }
 
+// A controller serving one vessel announces the model that answers it; one serving every vessel
+// the model it took last, for whichever vessel (Presence has room for one), so that whoever
+// published a model sees it taken.
 void controller_node::announce_model()
 {
-    const auto m = policy_->model_for(vessel_);
+    const auto m = vessel_.empty() ? policy_->last_offered() : policy_->model_for(vessel_);
     node_->presence().set_model(m ? m->id : std::string(), m ? m->version : 0);
 }
 

@@ -95,6 +95,8 @@ public:
     // The newest model of one vessel id ("" the default), in force or parked (null before any):
     // what a newer update for that id is compared with. Thread-safe.
     std::shared_ptr<const controller_model> newest(std::string_view vessel = {}) const;
+    // The model offered last, for whichever vessel (null before any). Thread-safe.
+    std::shared_ptr<const controller_model> last_offered() const;
     // The model that answers `vessel`'s next step: its own newest, else the default's newest
     // (null: none). "" gives the default's. Thread-safe.
     std::shared_ptr<const controller_model> model_for(std::string_view vessel) const;
@@ -125,6 +127,7 @@ private:
 
     policy_options opt_;
     mutable std::mutex models_mutex_;
+    std::shared_ptr<const controller_model> last_offered_; // under models_mutex_
     // Under models_mutex_: the newest model by vessel id ("" the default), and the models steps
     // stopped using, kept so that the hot path never frees one (the next offer() does).
     std::map<std::string, std::shared_ptr<const controller_model>, std::less<>> models_;
