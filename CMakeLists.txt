@@ -18,7 +18,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HarbourHelpers)
 
-# Every dependency is a Debian package (DESIGN.md §10, docs/dependencies.md).
+# Every dependency is a Debian package (docs/dependencies.md).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages harbour builds, tests and benchmarks with (DESIGN.md §10).
+# Installs the Debian 12 packages harbour builds, tests and benchmarks with (docs/dependencies.md).
 # Idempotent: packages already present are skipped, so running it twice costs a dpkg query.
 # Must run as root (or with sudo available); nothing is downloaded outside Debian's archive.
 set -euo pipefail
@@ -12,7 +12,8 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
 )
-# Benchmark-only reference (issue 5): scikit-learn. Installed only when asked for.
+# Benchmark-only: scikit-learn, the reference bench/ann/compare_sklearn.sh measures `harbour train`
+# against, and hyperfine. Installed only when asked for.
 if [[ "${HARBOUR_BENCH_DEPS:-0}" == "1" ]]; then
   packages+=(python3-sklearn hyperfine)
 fi

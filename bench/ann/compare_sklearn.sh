@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side benchmark of `harbour train` against scikit-learn's MLPRegressor (issue 5): the
+# Side-by-side benchmark of `harbour train` against scikit-learn's MLPRegressor: the
 # same exported dataset, split, scalers and hyperparameters, one configuration at a time, both
 # single-threaded. Prints seconds per configuration, test MSE of each and the ratios; writes
 # OUT/results.jsonl and OUT/table.md.

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Lockstep co-simulation rate against the DDS round-trip limit, in one go (issue 3, bench).
+# Lockstep co-simulation rate against the DDS round-trip limit, in one go (docs/benchmarks.md,
+# "Co-simulation backbone").
 #
 #   bench/cosim/cosim_bench.sh [BUILD_DIR] [ROUNDS] [REPEAT]
 #

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Waves campaign against calm campaign wall time (issue 4 bar: waves ≤ 2× calm), interleaved so
-# machine load hits both alike.
+# Waves campaign against calm campaign wall time (bar: waves ≤ 2× calm; docs/benchmarks.md),
+# interleaved so machine load hits both alike.
 #
 #   bench/waves/campaign_ratio.sh [BUILD_DIR] [ROUNDS] [CAMPAIGN FLAGS...]
 #

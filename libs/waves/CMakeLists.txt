@@ -1,4 +1,4 @@
-# Wave forces on the hull (DESIGN.md §6): pure C++, no DDS. Models calm, regular, table and
+# Wave forces on the hull (docs/waves.md): pure C++, no DDS. Models calm, regular, table and
 # irregular behind one interface; the closed-form Froude–Krylov box is public for the tests.
 harbour_add_library(waves
   SOURCES src/component.cpp src/hull.cpp src/froude_krylov.cpp src/random.cpp src/jonswap.cpp src/regular.cpp

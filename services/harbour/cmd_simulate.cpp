@@ -118,7 +118,7 @@ std::string required(const cxxopts::ParseResult& r, const std::string& name, con
 cxxopts::Options make_options()
 {
     cxxopts::Options o("harbour simulate",
-        "Open-loop simulation of the 3-DOF plant model (DESIGN.md §5), in-process.");
+        "Open-loop simulation of the 3-DOF plant model (docs/model.md), in-process.");
     o.custom_help("--initial X,Y,PSI_DEG[,U,V,R_DEG_S] (--commands CSV | --rudder-deg D --rpm N) "
                   "--duration S --out CSV [options]");
     // Values are read as strings and parsed by common::parse_*, so every error names its flag.

@@ -1,4 +1,4 @@
-// harbour-pilot: the known-good demonstrator of DESIGN.md §7 (LOS + PD + rpm schedule) as a
+// harbour-pilot: the known-good demonstrator (LOS + PD + rpm schedule, docs/pilot.md) as a
 // commander: answers every ShipState with guidance::pilot_command (docs/protocol.md).
 
 #include "harbour/commander/commander_node.hpp"
@@ -12,7 +12,7 @@ int main(int argc, char** argv)
     return harbour::node::guarded_main("harbour-pilot", [&] {
         cxxopts::Options options("harbour-pilot",
             "Steers every vessel's runs to their DockingGoal with the LOS + PD "
-            "demonstrator of DESIGN.md §7; publishes DOCKED when docked.");
+            "demonstrator (docs/pilot.md); publishes DOCKED when docked.");
         harbour::node::add_common_flags(options);
         harbour::node::add_name_flag(options,
             "commander name: origin of its RunEvents, matched against RunControl.commander",

@@ -1,4 +1,4 @@
-// The 3-DOF model of DESIGN.md §5 and its RK4 integrator. docs/model.md derives every line.
+// The paper's 3-DOF model and its RK4 integrator. docs/model.md derives every line.
 //
 // Hot path (derivative_ and the RK4 loop): plain doubles, every constant precomputed in the
 // constructor, the propulsion and external force folded into three constants once per step

@@ -1,4 +1,4 @@
-// DESIGN.md §7: the docking criterion and the LOS + PD demonstrator. Frames as in ship.hpp:
+// The docking criterion and the LOS + PD demonstrator (docs/pilot.md). Frames as in ship.hpp:
 // earth x north, y east, ψ from north towards east, so "starboard of a line at ψ_T" is the
 // direction ψ_T + 90°, i.e. (−sin ψ_T, cos ψ_T) in (x, y).
 

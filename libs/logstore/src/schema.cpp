@@ -5,8 +5,8 @@
 
 namespace harbour::logstore {
 
-// Version 1: the brief's schema plus four columns (warp, time_limit_s, origin of the terminal
-// event, and the step count). Runs are keyed by run_id alone.
+// Version 1: the base run-log schema plus four columns (warp, time_limit_s, origin of the
+// terminal event, and the step count). Runs are keyed by run_id alone.
 const char* const schema_v1_sql = R"sql(
 CREATE TABLE IF NOT EXISTS runs (
     run_id INTEGER PRIMARY KEY,

@@ -205,7 +205,8 @@ writer::writer(const std::string& path, writer_options options)
           "INSERT INTO events (vessel_id, run_id, kind, step, t, x, y, psi, u, v, r, origin, "
           "reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
     ,
-    // The first terminal event wins; STOPPED only while nothing else came (the brief's rule).
+    // The first terminal event wins; STOPPED only while nothing else came (docs/logging.md,
+    // `outcome`).
     set_outcome_(db_,
         "UPDATE runs SET outcome = ?1, time_s = ?2, reason = ?3, origin = ?4 "
         "WHERE vessel_id = ?5 AND run_id = ?6 AND (outcome IS NULL OR (outcome = 'STOPPED' AND "

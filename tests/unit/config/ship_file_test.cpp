@@ -1,5 +1,5 @@
-// The shipped ship file loads to exactly DESIGN.md §5, and every bad-input path of issue 2 (a
-// missing key, a wrong type, a negative mass, an unknown key) is refused with one line that
+// The shipped ship file loads to exactly the paper's boat (docs/model.md), and every bad input
+// (a missing key, a wrong type, a negative mass, an unknown key) is refused with one line that
 // names the file, the line and the key.
 
 #include "harbour/common/error.hpp"
@@ -95,7 +95,7 @@ TEST(ShipFile, ShippedFileIsDesignSection5)
     EXPECT_EQ(p.added.x_udot, 0.0);
     EXPECT_EQ(p.added.y_vdot, 0.0);
     EXPECT_EQ(p.added.n_rdot, 0.0);
-    // Table 2, value by value, against the header's defaults (which are DESIGN §5's list).
+    // Table 2, value by value, against the header's defaults (docs/model.md's table).
     const double got[] = {p.hull.x0, p.hull.xvv, p.hull.xrr, p.hull.xvr, p.hull.yv, p.hull.yvv,
         p.hull.yr, p.hull.yrr, p.hull.yabsvr, p.hull.yvabsr, p.hull.nv, p.hull.nvv, p.hull.nr,
         p.hull.nrr, p.hull.nabsvr, p.hull.nvabsr};

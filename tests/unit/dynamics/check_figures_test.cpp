@@ -1,6 +1,6 @@
-// The check figures of DESIGN.md §5, which come from an independent implementation of exactly
-// these equations: steady speeds at 300/600/900/1200 rpm and the steady yaw rate at 600 rpm,
-// δ = +20°, each to 3 significant figures.
+// The model's check figures (docs/model.md), which come from an independent implementation of
+// exactly these equations: steady speeds at 300/600/900/1200 rpm and the steady yaw rate at
+// 600 rpm, δ = +20°, each to 3 significant figures.
 
 #include "harbour/dynamics/model.hpp"
 

@@ -1,11 +1,12 @@
-// The bar of issue 2: plant_model agrees with an independent implementation of DESIGN.md §5
-// within 1 cm and 0.01° over 150 s of arbitrary commands.
+// plant_model agrees with an independent implementation of the model of docs/model.md within
+// 1 cm and 0.01° over 150 s of arbitrary commands.
 //
 // The reference below shares no code and no formulation with libs/dynamics: its constants are
-// typed in from DESIGN.md §5, the equations of motion are Fossen's matrix form
-// M ν̇ + C_RB(ν) ν = τ solved numerically with Eigen (3×3 LU), the hull forces are Eq. (2) in its
-// printed non-dimensional form (v' = v/U, r' = rL/U, times ½ρL²U²; U > 0 is ensured by keeping
-// the propellers turning), the kinematics a rotation matrix, and its own RK4 at h = 0.001 s.
+// typed in from the paper's Tables 1–2 and docs/model.md's calibration, the equations of motion
+// are Fossen's matrix form M ν̇ + C_RB(ν) ν = τ solved numerically with Eigen (3×3 LU), the hull
+// forces are Eq. (2) in its printed non-dimensional form (v' = v/U, r' = rL/U, times ½ρL²U²; U > 0
+// is ensured by keeping the propellers turning), the kinematics a rotation matrix, and its own RK4
+// at h = 0.001 s.
 
 #include "harbour/dynamics/model.hpp"
 
@@ -21,7 +22,7 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 struct reference_boat {
-    // DESIGN.md §5, typed in again on purpose.
+    // The paper's boat (docs/model.md), typed in again on purpose.
     const double rho = 1025.0, L = 9.45, nabla = 5.172, xg = -1.77;
     const double m = rho * nabla;
     const double iz = m * std::pow(0.25 * L, 2);

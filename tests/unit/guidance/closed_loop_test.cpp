@@ -1,6 +1,6 @@
-// DESIGN.md §7 end to end without DDS: the demonstrator steering plant_model docks every calm
-// heading −90°:90°:15° from (0, 0) within 105–203 s of sim time at 5 %. This checks guidance and
-// dynamics together against the independent implementation the design quotes.
+// The demonstrator end to end without DDS (docs/pilot.md): steering plant_model it docks every
+// calm heading −90°:90°:15° from (0, 0) within 105–203 s of sim time at 5 %. This checks guidance
+// and dynamics together against the same docking times from an independent implementation.
 
 #include "harbour/dynamics/model.hpp"
 #include "harbour/guidance/docking.hpp"

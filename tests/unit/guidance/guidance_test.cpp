@@ -1,4 +1,4 @@
-// The docking criterion, angle wrapping and the signs of the §7 demonstrator.
+// The docking criterion, angle wrapping and the signs of the demonstrator (docs/pilot.md).
 
 #include "harbour/common/error.hpp"
 #include "harbour/guidance/docking.hpp"

@@ -3,7 +3,7 @@
 // from live ones through these same functions, so a model's inputs mean the same in both; the
 // model file records the recipe's name and the features' names and units.
 //
-// Frames (DESIGN.md §5): earth x north, y east (m); heading ψ from north towards east (rad);
+// Frames (docs/model.md): earth x north, y east (m); heading ψ from north towards east (rad);
 // body u surge forward, v sway to starboard (m/s); r yaw rate (rad/s).
 
 #include "harbour/ann/model.hpp"

@@ -38,8 +38,8 @@ struct architecture {
 };
 std::string describe(const architecture& a); // "relu 5×15"
 
-// The paper's grid (DESIGN.md §8): activation {relu, tanh, logistic, identity} × layers 1..5 ×
-// width {3, 6, 9, 12, 15}, in that nesting order (100 points).
+// The paper's grid (docs/training.md, "Grid and selection"): activation {relu, tanh, logistic,
+// identity} × layers 1..5 × width {3, 6, 9, 12, 15}, in that nesting order (100 points).
 std::vector<architecture> paper_grid();
 
 struct evaluation {

@@ -1,6 +1,7 @@
 #pragma once
-// Ship files (deploy/ships/*.toml): every parameter of DESIGN.md §5 for one boat, with units in
-// the key names. The schema is documented in deploy/ships/planing-9m45.toml and docs/model.md.
+// Ship files (deploy/ships/*.toml): every parameter of the plant model (docs/model.md) for one
+// boat, with units in the key names. The schema is documented in deploy/ships/planing-9m45.toml
+// and docs/model.md.
 
 #include "harbour/dynamics/ship.hpp"
 

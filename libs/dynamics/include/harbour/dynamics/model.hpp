@@ -1,5 +1,5 @@
 #pragma once
-// The 3-DOF maneuvering model (DESIGN.md §5) and its fixed-step RK4 integrator.
+// The 3-DOF maneuvering model (docs/model.md) and its fixed-step RK4 integrator.
 
 #include "harbour/dynamics/ship.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
-// The berth, the docking criterion every commander shares (DESIGN.md §7), and the known-good
-// demonstrator (LOS + PD + rpm schedule). Pure functions: no messaging, tested directly.
+// The berth, the docking criterion every commander shares, and the known-good demonstrator
+// (LOS + PD + rpm schedule); docs/pilot.md. Pure functions: no messaging, tested directly.
 
 #include "harbour/dynamics/ship.hpp"
 
@@ -12,7 +12,7 @@ struct docking_goal {
     double x_m = 75.0;
     double y_m = 35.0;
     double psi_rad = 0.2617993877991494; // 15°
-    double tolerance = 0.05;             // fraction (0.05 = 5 %)
+    double tolerance = 0.05; // fraction (0.05 = 5 %)
 };
 
 struct docking_error {
@@ -28,19 +28,20 @@ bool is_docked(const dynamics::state& s, const docking_goal& g);
 double wrap_pi(double a);
 
 struct pilot_gains {
-    double lookahead_m = 12.0;  // LOS look-ahead Δ (m)
-    double k_psi = 2.0;         // rudder per heading error (rad/rad)
-    double k_r = 8.0;           // rudder per yaw rate (rad per rad/s, i.e. s)
-    double rpm_cruise = 600.0;  // rpm far from the berth
-    double rpm_min = 250.0;     // rpm floor while the berth is ahead
-    double slow_down_m = 40.0;  // rpm = cruise · d / slow_down_m inside this distance
+    double lookahead_m = 12.0; // LOS look-ahead Δ (m)
+    double k_psi = 2.0; // rudder per heading error (rad/rad)
+    double k_r = 8.0; // rudder per yaw rate (rad per rad/s, i.e. s)
+    double rpm_cruise = 600.0; // rpm far from the berth
+    double rpm_min = 250.0; // rpm floor while the berth is ahead
+    double slow_down_m = 40.0; // rpm = cruise · d / slow_down_m inside this distance
 };
 
-// DESIGN.md §7: ψ_d = ψ_T − atan2(cross-track, Δ); δ = clamp(−k_ψ(ψ_d − ψ) + k_r r, ±δ_max);
+// The demonstrator's law: ψ_d = ψ_T − atan2(cross-track, Δ);
+// δ = clamp(−k_ψ(ψ_d − ψ) + k_r r, ±δ_max);
 // rpm = clamp(cruise · d / slow_down, min, cruise) while the berth is ahead (d > 0), else 0.
 // Cross-track e is the signed distance from the line through the berth at ψ_T (positive to
 // starboard of it), d the along-track distance still to go.
-dynamics::command pilot_command(const dynamics::state& s, const docking_goal& g,
-                                const pilot_gains& k, double rudder_max_rad);
+dynamics::command pilot_command(
+    const dynamics::state& s, const docking_goal& g, const pilot_gains& k, double rudder_max_rad);
 
 } // namespace harbour::guidance

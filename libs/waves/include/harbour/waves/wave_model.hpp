@@ -1,5 +1,5 @@
 #pragma once
-// One interface for every wave model (DESIGN.md §6): for a pose, velocity and sim time it gives
+// One interface for every wave model: for a pose, velocity and sim time it gives
 // the second-order mean drift force that enters the equations of motion and the first-order
 // wave-frequency displacement η_wf = −F₁ / (M_eff ω_e²) that the plant superposes on the pose it
 // publishes. docs/waves.md has the physics, the formulas and the defaults.
