@@ -17,6 +17,7 @@
 #include <mutex>
 #include <numbers>
 #include <regex>
+#include <set>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -204,6 +205,106 @@ TEST_F(campaign_test, a_pilot_killed_mid_run_is_reported_aborted_without_a_hang)
         }
     }
     EXPECT_TRUE(aborted) << out;
+}
+
+TEST_F(campaign_test, runs_spread_over_vessels_log_the_same_as_on_one)
+{
+    // The same six runs on one vessel and spread over three vessels in parallel.
+    const std::vector<std::string> dbs = {path("one.db"), path("three.db")};
+    const std::vector<std::string> vessels = {"1", "3"};
+    std::string three_out;
+    for (std::size_t i = 0; i < dbs.size(); ++i) {
+        recorded c("campaign",
+            {"campaign", "--conditions", "calm", "--headings", "-75:75:30", "--db", dbs[i],
+                "--domain", std::to_string(85 + i), "--vessels", vessels[i], "--quiet"});
+        const auto st = c.proc().wait_for(90s);
+        ASSERT_TRUE(st.has_value()) << c.text();
+        ASSERT_TRUE(st->success()) << c.text();
+        if (i == 1) {
+            three_out = c.text();
+        }
+    }
+    EXPECT_NE(three_out.find("6 of 6 docked"), std::string::npos) << three_out;
+    EXPECT_NE(three_out.find("3 vessels"), std::string::npos) << three_out;
+    // Every vessel ran runs, every run is logged complete, and each run's export is the same
+    // bytes whatever vessel it ran on.
+    const ls::reader three(dbs[1]);
+    std::set<std::string> seen;
+    for (const auto& r : three.runs()) {
+        seen.insert(r.vessel_id);
+        EXPECT_EQ(r.complete, std::optional<bool>(true)) << "run " << r.run_id;
+    }
+    EXPECT_EQ(seen, (std::set<std::string>{"boat1", "boat2", "boat3"}));
+    for (int run = 1; run <= 6; ++run) {
+        std::vector<std::string> csv;
+        for (std::size_t i = 0; i < dbs.size(); ++i) {
+            const auto out
+                = path(std::string("v") + std::to_string(run) + "_" + std::to_string(i) + ".csv");
+            recorded e(
+                "export", {"export", "--db", dbs[i], "--run", std::to_string(run), "--csv", out});
+            ASSERT_TRUE(e.proc().wait().success()) << e.text();
+            csv.push_back(slurp(out));
+        }
+        EXPECT_GT(csv[0].size(), 50'000u);
+        EXPECT_TRUE(csv[0] == csv[1]) << "run " << run << " differs between 1 and 3 vessels";
+    }
+    // `harbour runs` names the vessel of every run.
+    recorded runs("runs", {"runs", "--db", dbs[1]});
+    ASSERT_TRUE(runs.proc().wait().success());
+    const auto table = runs.text();
+    for (const char* v : {"boat1", "boat2", "boat3"}) {
+        EXPECT_NE(table.find(v), std::string::npos) << table;
+    }
+}
+
+TEST_F(campaign_test, random_starts_are_drawn_from_the_box_the_same_for_the_same_seed)
+{
+    std::vector<std::string> dbs = {path("r1.db"), path("r2.db")};
+    for (std::size_t i = 0; i < dbs.size(); ++i) {
+        recorded c("campaign",
+            {"campaign", "--conditions", "calm", "--starts", "random:4:7", "--db", dbs[i],
+                "--domain", std::to_string(87 + i), "--vessels", "2", "--quiet"});
+        const auto st = c.proc().wait_for(90s);
+        ASSERT_TRUE(st.has_value()) << c.text();
+        EXPECT_NE(c.text().find("from ("), std::string::npos) << c.text();
+        // A run that does not dock from a random start is a result, not an error; the log
+        // must be complete either way.
+        EXPECT_EQ(c.text().find("INCOMPLETE"), std::string::npos) << c.text();
+    }
+    const ls::reader a(dbs[0]), b(dbs[1]);
+    const auto ra = a.runs(), rb = b.runs();
+    ASSERT_EQ(ra.size(), 4u);
+    ASSERT_EQ(rb.size(), 4u);
+    std::set<double> headings;
+    for (std::size_t i = 0; i < ra.size(); ++i) {
+        SCOPED_TRACE("run " + std::to_string(ra[i].run_id));
+        // The default box: x, y in [-10, 10] m, psi in [-90, 90] deg, at rest.
+        EXPECT_LE(std::abs(ra[i].x0), 10.0);
+        EXPECT_LE(std::abs(ra[i].y0), 10.0);
+        EXPECT_LE(std::abs(ra[i].psi0), std::numbers::pi / 2.0);
+        EXPECT_EQ(ra[i].u0, 0.0);
+        headings.insert(ra[i].psi0);
+        // Same seed, same starts, same results.
+        EXPECT_EQ(ra[i].x0, rb[i].x0);
+        EXPECT_EQ(ra[i].psi0, rb[i].psi0);
+        EXPECT_EQ(ra[i].outcome, rb[i].outcome);
+        EXPECT_EQ(ra[i].steps, rb[i].steps);
+        EXPECT_EQ(ra[i].complete, std::optional<bool>(true));
+    }
+    EXPECT_EQ(headings.size(), 4u) << "four different starts";
+    // --starts and --headings together, or a bad spec: one line, exit 2.
+    for (const auto& args : std::vector<std::vector<std::string>>{
+             {"campaign", "--db", path("x.db"), "--starts", "random:4", "--headings", "0"},
+             {"campaign", "--db", path("x.db"), "--starts", "random:0"},
+             {"campaign", "--db", path("x.db"), "--vessels", "0"},
+         }) {
+        recorded c("campaign", args);
+        const auto st = c.proc().wait_for(10s);
+        ASSERT_TRUE(st.has_value());
+        const auto out = c.text();
+        EXPECT_EQ(st->code, 2) << out;
+        EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+    }
 }
 
 TEST_F(campaign_test, bad_flags_are_one_line_and_exit_2)
