@@ -37,8 +37,19 @@ constexpr auto announce_timeout = 15s;
 // received; with 60 s the plant holds the run while the logger's Presence is not alive, every
 // sample waits in the writers' histories, and the run goes on when it runs again. A child that
 // dies is seen at once anyway (its pidfd), and ends the session whatever the lease.
-constexpr const char* session_lease_xml
-    = "<Discovery><LeaseDuration>60 s</LeaseDuration></Discovery>";
+//
+// A writer being deleted waits (Cyclone's WriterLingerDuration, 1 s) until its last samples are
+// acknowledged; at the end of a session every process is deleting at once and answers late, so
+// each exit took 80–150 ms of waiting for nothing: the session stops only once the logger has
+// confirmed every run it ran. 50 ms bounds it.
+// The logger's participant index: the highest the loopback configuration lets the others pick
+// from (MaxAutoParticipantIndex 60: indices 0..59), so its port is the highest.
+constexpr const char* logger_index_xml
+    = "<Discovery><ParticipantIndex>59</ParticipantIndex></Discovery>";
+constexpr const char* session_dds_xml
+    = "<Discovery><LeaseDuration>60 s</LeaseDuration></Discovery>"
+      "<Internal><WriterLingerDuration>50 ms</WriterLingerDuration>"
+      "</Internal>";
 
 } // namespace
 
@@ -76,6 +87,11 @@ struct cosim_session::impl {
     session_options o;
     std::unique_ptr<dds::shutdown_signals> signals;
     waves::hull_box hull;
+    // What the exit watcher's thread writes (declared before the children: it outlives the
+    // watcher, which the process group stops first when it goes).
+    std::mutex dead_mutex;
+    std::string dead; // the first child that exited
+    std::vector<std::pair<std::string, std::string>> early_exits; // before the client existed
     std::unique_ptr<client::client_node> client;
     launch::process_group children;
     launch::process* logger = nullptr;
@@ -85,12 +101,9 @@ struct cosim_session::impl {
     launch::cpu_placement placement;
     double discovery_s = 0.0;
     std::string stop_reason;
+    bool all_logged = true; // every run that ran has the logger's verdict
     bool stopped = false;
     bool logger_ok = false;
-    // A child that exited while the session waited for announcements (the exit watcher's
-    // thread writes it).
-    std::mutex dead_mutex;
-    std::string dead;
 
     ~impl()
     {
@@ -164,25 +177,22 @@ cosim_session::cosim_session(session_options options)
     s.hull = scenario::hull_from_ship(ship);
 
     const std::string dds_config = config::find_share_file("dds/cyclonedds-loopback.xml", bin);
-    const std::string uri = "file://" + dds_config + "," + session_lease_xml;
+    const std::string uri = "file://" + dds_config + "," + session_dds_xml;
 
     s.signals = std::make_unique<dds::shutdown_signals>();
-    client::client_options co;
-    co.domain = static_cast<dds_domainid_t>(o.domain);
-    co.name = "campaign";
-    co.dds_config = uri; // our own participant: pinned to loopback without touching our env
-    s.client = std::make_unique<client::client_node>(co);
-    s.signals->notify(s.client->node().wake_guard());
-    s.client->start();
     // Children's exits reach the client's loop as events (their pidfds, watched on a thread).
+    // The client is made once the children are on their way (its participant's start-up then
+    // overlaps theirs); an exit before it exists is handed over when it does.
     s.children.on_exit([&s](const std::string& name, const launch::exit_info& how) {
-        {
-            std::lock_guard lock(s.dead_mutex);
-            if (s.dead.empty()) {
-                s.dead = name + " (" + how.describe() + ")";
-            }
+        std::lock_guard lock(s.dead_mutex);
+        if (s.dead.empty()) {
+            s.dead = name + " (" + how.describe() + ")";
         }
-        s.client->process_exited(name, how.describe(), name == "plant", name == "logger");
+        if (s.client) {
+            s.client->process_exited(name, how.describe(), name == "plant", name == "logger");
+        } else {
+            s.early_exits.emplace_back(name, how.describe());
+        }
     });
 
     launch::line_sink sink;
@@ -231,17 +241,11 @@ cosim_session::cosim_session(session_options options)
     if (o.with_waves) {
         s.wave = &s.children.start(spec("wave", "harbour-wave", common_args({}), cpus.wave), sink);
     }
-    std::vector<std::string> names = {"plant", o.commander};
-    if (o.with_waves) {
-        names.push_back("wave");
-    }
-    s.await_presence(names);
-
-    // The logger last, once the others exist. Cyclone sends a sample to its readers one after
-    // the other in the order of their ports, and a participant that starts later takes a higher
-    // one: the logger's copy of every ShipState, ShipCommand and WaveForce then goes after the
-    // copies the next step waits for (bench/cosim measured the lockstep ~1.5x faster than with
-    // the logger first).
+    // The logger with them, on the last participant index, whatever the order in which they
+    // come up. Cyclone sends a sample to its readers one after the other in the order of their
+    // ports, and the index gives the port: the logger's copy of every ShipState, ShipCommand and
+    // WaveForce then goes after the copies the next step waits for (bench/cosim measured the
+    // lockstep ~1.5x faster than with the logger first).
     //
     // It also runs at nice 10 and takes from its readers every 5 ms rather than at every sample:
     // on two cores its wake-ups otherwise take turns from the plant, commander and wave provider
@@ -249,9 +253,27 @@ cosim_session::cosim_session(session_options options)
     // that falls behind makes the writers wait, it never drops a sample.
     auto logger_spec = spec(
         "logger", "harbour-logger", common_args({"--db", o.db, "--drain-ms", "5"}), cpus.logger);
+    logger_spec.env = {{"CYCLONEDDS_URI", uri + "," + logger_index_xml}};
     logger_spec.nice = 10;
     s.logger = &s.children.start(std::move(logger_spec), sink);
-    names.push_back("logger");
+    {
+        client::client_options co;
+        co.domain = static_cast<dds_domainid_t>(o.domain);
+        co.name = "campaign";
+        co.dds_config = uri; // our own participant: pinned to loopback without touching our env
+        auto c = std::make_unique<client::client_node>(co);
+        s.signals->notify(c->node().wake_guard());
+        c->start();
+        std::lock_guard lock(s.dead_mutex);
+        s.client = std::move(c);
+        for (const auto& [name, how] : s.early_exits) {
+            s.client->process_exited(name, how, name == "plant", name == "logger");
+        }
+    }
+    std::vector<std::string> names = {"plant", o.commander, "logger"};
+    if (o.with_waves) {
+        names.push_back("wave");
+    }
     s.await_presence(names);
     s.discovery_s = std::chrono::duration<double>(steady::now() - t_start).count();
 }
@@ -343,6 +365,11 @@ std::vector<run_result> cosim_session::run_all(const std::vector<run_spec>& runs
     cs.expect_logged = true;
     auto results = s.client->run_plan(cs, std::move(plan), progress);
     s.stop_reason = s.client->stop_reason();
+    for (const auto& r : results) {
+        if (r.outcome != "-" && !r.logged_complete.has_value()) {
+            s.all_logged = false;
+        }
+    }
     return results;
 }
 
@@ -359,19 +386,36 @@ bool cosim_session::stop()
         return s.logger_ok;
     }
     s.stopped = true;
-    // Commander, wave provider and plant together (nothing new is produced), then the logger:
-    // SIGTERM makes it take what is left and commit.
+    // SIGTERM to several processes at once, then their exits, so that they wind down in parallel.
+    const auto stop_together
+        = [](const std::vector<launch::process*>& ps, std::chrono::seconds grace) {
+              for (auto* p : ps) {
+                  p->signal(SIGTERM);
+              }
+              for (auto* p : ps) {
+                  if (!p->wait_for(grace)) {
+                      p->signal(SIGKILL);
+                      (void)p->wait();
+                  }
+              }
+          };
+    std::vector<launch::process*> producers;
     for (auto* p : {s.commander, s.wave, s.plant}) {
         if (p != nullptr) {
-            p->signal(SIGTERM);
+            producers.push_back(p);
         }
     }
-    for (auto* p : {s.commander, s.wave, s.plant}) {
-        if (p != nullptr) {
-            p->stop(3s);
-        }
+    if (s.all_logged) {
+        // The logger confirmed every run: nothing is left for it, all go at once.
+        producers.push_back(s.logger);
+        stop_together(producers, 10s);
+    } else {
+        // Commander, wave provider and plant first (nothing new is produced), then the logger:
+        // SIGTERM makes it take what is left and commit.
+        stop_together(producers, 3s);
+        stop_together({s.logger}, 10s);
     }
-    const auto logger_exit = s.logger->stop(10s);
+    const auto logger_exit = *s.logger->exit_status();
     if (!logger_exit.success()) {
         std::fprintf(stderr, "harbour: logger %s\n", logger_exit.describe().c_str());
     }
