@@ -50,6 +50,13 @@ constexpr const char* session_dds_xml
     = "<Discovery><LeaseDuration>60 s</LeaseDuration></Discovery>"
       "<Internal><WriterLingerDuration>50 ms</WriterLingerDuration>"
       "</Internal>";
+// With several vessels the answers of one step of every vessel arrive together: the children
+// take them on their loop thread (--dispatch waitset), answer all, and with write batching on
+// the answers leave in one datagram per reader (node::send_unflushed, outlet). A datagram and a
+// system call cost about as much for one sample as for eight on this kind of machine, so the
+// steps per second grow with the vessels (docs/benchmarks.md). One vessel keeps the
+// receive-thread fast path: nothing to batch there.
+constexpr const char* batch_dds_xml = "<Internal><WriteBatch>true</WriteBatch></Internal>";
 
 } // namespace
 
@@ -177,7 +184,8 @@ cosim_session::cosim_session(session_options options)
     s.hull = scenario::hull_from_ship(ship);
 
     const std::string dds_config = config::find_share_file("dds/cyclonedds-loopback.xml", bin);
-    const std::string uri = "file://" + dds_config + "," + session_dds_xml;
+    const std::string uri = "file://" + dds_config + "," + session_dds_xml
+        + (o.vessels > 1 ? std::string(",") + batch_dds_xml : std::string());
 
     s.signals = std::make_unique<dds::shutdown_signals>();
     // Children's exits reach the client's loop as events (their pidfds, watched on a thread).
@@ -217,6 +225,14 @@ cosim_session::cosim_session(session_options options)
         a.insert(a.end(), extra.begin(), extra.end());
         return a;
     };
+    // Plant, commander and wave provider: with several vessels, answers on the loop thread (see
+    // batch_dds_xml).
+    auto answering_args = [&](std::vector<std::string> extra) {
+        if (o.vessels > 1) {
+            extra.insert(extra.end(), {"--dispatch", "waitset"});
+        }
+        return common_args(std::move(extra));
+    };
     const launch::cpu_placement cpus
         = launch::place_cosim(o.pin, o.with_waves, launch::allowed_cpus());
     s.placement = cpus;
@@ -229,17 +245,18 @@ cosim_session::cosim_session(session_options options)
     const auto t_start = steady::now();
     // Every lockstep run waits until the logger hears it whole (the plant's readiness check).
     s.plant = &s.children.start(
-        spec("plant", "harbour-plant", common_args({"--wait-for", "logger"}), cpus.plant), sink);
+        spec("plant", "harbour-plant", answering_args({"--wait-for", "logger"}), cpus.plant), sink);
     if (o.commander == "pilot") {
         s.commander = &s.children.start(
-            spec("pilot", "harbour-pilot", common_args({}), cpus.commander), sink);
+            spec("pilot", "harbour-pilot", answering_args({}), cpus.commander), sink);
     } else {
         s.commander = &s.children.start(spec("controller", "harbour-controller",
-                                            common_args({"--model", o.model}), cpus.commander),
+                                            answering_args({"--model", o.model}), cpus.commander),
             sink);
     }
     if (o.with_waves) {
-        s.wave = &s.children.start(spec("wave", "harbour-wave", common_args({}), cpus.wave), sink);
+        s.wave
+            = &s.children.start(spec("wave", "harbour-wave", answering_args({}), cpus.wave), sink);
     }
     // The logger with them, on the last participant index, whatever the order in which they
     // come up. Cyclone sends a sample to its readers one after the other in the order of their

@@ -39,6 +39,9 @@ template <class W> const W& need(const W* w, const char* topic)
 
 void outlet::publish(const protocol::actions& a) const
 {
+    // The samples of one call leave together: each writer is flushed once, at the end (with
+    // write batching on, several vessels' states go out in one datagram per reader).
+    bool used[6] = {false, false, false, false, false, false};
     for (const auto& act : a.list()) {
         std::visit(
             [&](const auto& x) {
@@ -48,30 +51,42 @@ void outlet::publish(const protocol::actions& a) const
                 } else if constexpr (std::is_same_v<T, protocol::state_sample>) {
                     harbour_msg_ShipState m;
                     to_wire(x, m);
-                    n->send(need(state, "ShipState"), m);
+                    n->send_unflushed(need(state, "ShipState"), m);
+                    used[0] = true;
                 } else if constexpr (std::is_same_v<T, protocol::command_sample>) {
                     harbour_msg_ShipCommand m;
                     to_wire(x, m);
-                    n->send(need(command, "ShipCommand"), m);
+                    n->send_unflushed(need(command, "ShipCommand"), m);
+                    used[1] = true;
                 } else if constexpr (std::is_same_v<T, protocol::wave_sample>) {
                     harbour_msg_WaveForce m;
                     to_wire(x, m);
-                    n->send(need(wave, "WaveForce"), m);
+                    n->send_unflushed(need(wave, "WaveForce"), m);
+                    used[2] = true;
                 } else if constexpr (std::is_same_v<T, protocol::run_event>) {
                     harbour_msg_RunEvent m;
                     to_wire(x, m);
-                    n->send(need(event, "RunEvent"), m);
+                    n->send_unflushed(need(event, "RunEvent"), m);
+                    used[3] = true;
                 } else if constexpr (std::is_same_v<T, protocol::run_control>) {
                     harbour_msg_RunControl m;
                     to_wire(x, m);
-                    n->send(need(control, "RunControl"), m);
+                    n->send_unflushed(need(control, "RunControl"), m);
+                    used[4] = true;
                 } else if constexpr (std::is_same_v<T, protocol::goal_sample>) {
                     harbour_msg_DockingGoal m;
                     to_wire(x, m);
-                    n->send(need(goal, "DockingGoal"), m);
+                    n->send_unflushed(need(goal, "DockingGoal"), m);
+                    used[5] = true;
                 }
             },
             act);
+    }
+    const dds::entity* writers[6] = {state, command, wave, event, control, goal};
+    for (int i = 0; i < 6; ++i) {
+        if (used[i]) {
+            n->flush(*writers[i]);
+        }
     }
 }
 

@@ -86,6 +86,7 @@ void presence_link::announce()
     // Written at once, not through the outbox: the sample points into buffer_, which the next
     // announcement rewrites. A KEEP_LAST writer never waits for room, so this cannot block.
     writer_.write(m);
+    node_.flush(writer_);
     next_refresh_ = std::chrono::steady_clock::now() + refresh_period;
 }
 

@@ -87,10 +87,20 @@ public:
     // (any thread). A sample that could not go at once wakes the loop, which sends it.
     template <class T> void send(const writer<T>& w, const T& sample)
     {
+        send_unflushed(w, sample);
+        flush(w);
+    }
+    // The same without handing the sample to the network yet, for a burst of samples: with
+    // Cyclone's write batching on (Internal/WriteBatch) the samples of one writer then leave in
+    // as few datagrams as fit, once flush() is called. Without batching it is send().
+    template <class T> void send_unflushed(const writer<T>& w, const T& sample)
+    {
         if (!out_.write(w, sample)) {
             guard_.trigger();
         }
     }
+    // Sends what write batching holds back for `w` (dds_write_flush); cheap when nothing is.
+    void flush(const entity& w) const { (void)dds_write_flush(w.handle()); }
     // Samples are waiting in the outbox (a matched reader is not acknowledging).
     bool output_blocked() const { return !out_.empty(); }
     // Sends what the outbox holds, for at most about `max_wait` (after run() returned: what a

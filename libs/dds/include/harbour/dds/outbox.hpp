@@ -50,6 +50,8 @@ public:
         const auto until = std::chrono::steady_clock::now() + max_wait;
         while (!queue_.empty()) {
             if (queue_.front().send()) {
+                // Write batching (if on) holds samples until flushed: these waited long enough.
+                (void)dds_write_flush(queue_.front().writer);
                 queue_.pop_front();
                 continue;
             }
