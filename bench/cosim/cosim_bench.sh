@@ -14,7 +14,9 @@
 #   3. `harbour campaign --conditions calm --headings -90:90:15` (it starts its own logger, plant
 #      and pilot): the wall time a user sees.
 # Rounds are interleaved so machine load hits both alike; printed are the medians, and the median
-# of the per-round ratios (lockstep steps/s over ddsperf round trips/s of the same round).
+# of the per-round ratios: lockstep steps/s over ddsperf round trips/s of the same round, for the
+# runs alone (the driver) and for `harbour campaign` as a whole command (its integrated steps, read
+# from its log, over its wall time from start to exit: start-up and shut-down included).
 # Every child is killed and reaped on exit, whatever happens.
 set -euo pipefail
 
@@ -90,26 +92,29 @@ cli_campaign() {
   if "$bin/harbour" campaign --conditions calm --headings -90:90:15 --db "$tmp/cli.db" --domain 102 \
       >"$tmp/cli.txt" 2>&1; then
     t1=$(date +%s.%N)
-    echo "$t1 - $t0" | bc
+    echo "$(echo "$t1 - $t0" | bc) $(sqlite3 "$tmp/cli.db" 'select sum(steps) from runs;')"
   else
     cp "$tmp/cli.txt" "$build/cosim_bench_campaign_failure.txt"
     echo "cosim_bench: harbour campaign failed (output in $build/cosim_bench_campaign_failure.txt):" >&2
     tail -3 "$tmp/cli.txt" >&2
-    echo 0
+    echo "0 0"
   fi
 }
 
 echo "cosim_bench: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), logger $([[ $have_logger == 1 ]] && echo yes || echo no), $rounds rounds"
-for f in rt rtw steps wall all cli ratio; do : >"$tmp/$f"; done
+for f in rt rtw steps wall all cli ratio whole; do : >"$tmp/$f"; done
 for ((i = 1; i <= rounds; i++)); do
   rt=$(ddsperf_rate listener)
   rtw=$(ddsperf_rate waitset)
   read -r sps wall all docked < <(cosim_run)
-  cli=0
-  [[ $have_cli == 1 ]] && cli=$(cli_campaign)
-  printf 'round %d: ddsperf %6d round trips/s (waitset mode %6d) | lockstep %6.0f steps/s, campaign %.2f s (%.2f s with process start/stop), %s/13 docked | harbour campaign %.2f s\n' \
-    "$i" "$rt" "$rtw" "$sps" "$wall" "$all" "$docked" "$cli"
+  cli=0 cli_steps=0
+  [[ $have_cli == 1 ]] && read -r cli cli_steps < <(cli_campaign)
+  whole=0
+  [[ $cli != 0 ]] && whole=$(echo "scale=3; $cli_steps / $cli / $rt" | bc)
+  printf 'round %d: ddsperf %6d round trips/s (waitset mode %6d) | lockstep %6.0f steps/s, campaign %.2f s (%.2f s with process start/stop), %s/13 docked | harbour campaign %.2f s whole, %s steps, ratio %s\n' \
+    "$i" "$rt" "$rtw" "$sps" "$wall" "$all" "$docked" "$cli" "$cli_steps" "$whole"
   echo "$cli" >>"$tmp/cli"
+  echo "$whole" >>"$tmp/whole"
   echo "scale=3; $sps / $rt" | bc >>"$tmp/ratio"
   echo "$rt" >>"$tmp/rt"; echo "$rtw" >>"$tmp/rtw"; echo "$sps" >>"$tmp/steps"
   echo "$wall" >>"$tmp/wall"; echo "$all" >>"$tmp/all"
@@ -117,5 +122,6 @@ done
 rt=$(median <"$tmp/rt"); rtw=$(median <"$tmp/rtw"); sps=$(median <"$tmp/steps")
 wall=$(median <"$tmp/wall"); all=$(median <"$tmp/all"); cli=$(median <"$tmp/cli")
 ratio=$(median <"$tmp/ratio") # per round (the two measured back to back), then the median
-printf 'median: ddsperf %.0f round trips/s (waitset mode %.0f), lockstep %.0f steps/s, ratio %.2f (bar 0.50); 13-run calm campaign %.2f s wall, %.2f s with process start/stop, harbour campaign %.2f s (bar 5 s)\n' \
-  "$rt" "$rtw" "$sps" "$ratio" "$wall" "$all" "$cli"
+whole=$(median <"$tmp/whole")
+printf 'median: ddsperf %.0f round trips/s (waitset mode %.0f), lockstep %.0f steps/s, ratio %.2f (runs only); 13-run calm campaign %.2f s wall, %.2f s with process start/stop; harbour campaign %.2f s whole command, ratio %.2f (bar 0.50)\n' \
+  "$rt" "$rtw" "$sps" "$ratio" "$wall" "$all" "$cli" "$whole"
