@@ -62,13 +62,7 @@ struct client_node::impl {
 
     ~impl() { n.close(); }
 
-    void flush()
-    {
-        if (!acts.empty()) {
-            out.publish(acts);
-            acts.clear();
-        }
-    }
+    void flush() { out.flush(acts); }
 
     void report()
     {

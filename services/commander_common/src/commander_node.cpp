@@ -98,13 +98,7 @@ struct commander_node::impl {
 
     ~impl() { n.close(); }
 
-    void flush()
-    {
-        if (!acts.empty()) {
-            out.publish(acts);
-            acts.clear();
-        }
-    }
+    void flush() { out.flush(acts); }
 
     void take_controls()
     {

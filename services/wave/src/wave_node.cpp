@@ -79,13 +79,7 @@ struct wave_node::impl {
 
     ~impl() { n.close(); }
 
-    void flush()
-    {
-        if (!acts.empty()) {
-            out.publish(acts);
-            acts.clear();
-        }
-    }
+    void flush() { out.flush(acts); }
 
     void take_controls()
     {

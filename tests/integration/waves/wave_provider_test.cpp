@@ -5,7 +5,7 @@
 
 #include "cli_harness.hpp"
 #include "harbour/dds/dds.hpp"
-#include "harbour/wave_node/wave_message.hpp"
+#include "harbour/node/convert.hpp"
 #include "harbour/waves/models.hpp"
 #include "test_process.hpp"
 
@@ -53,7 +53,10 @@ public:
         r.tolerance = tolerance;
         start(r, [&](harbour_msg_RunControl& c) {
             c.condition = in_waves ? harbour_msg_CONDITION_WAVES : harbour_msg_CONDITION_CALM;
-            harbour::wave_node::to_message(p, waves::hull_box{}, c.waves);
+            // λ resolved to metres for the default boat, as a launcher does.
+            auto resolved = p;
+            resolved.wavelength_m = waves::wavelength_of(p, waves::hull_box{});
+            harbour::node::to_wire(resolved, c.waves);
             c.seed = p.seed;
         });
     }

@@ -20,6 +20,15 @@ struct outlet {
 
     // Under the node's lock.
     void publish(const protocol::actions& a) const;
+    // publish(a) and clear it, when it holds anything: what every adapter does after feeding a
+    // protocol object.
+    void flush(protocol::actions& a) const
+    {
+        if (!a.empty()) {
+            publish(a);
+            a.clear();
+        }
+    }
 };
 
 // Logs one protocol line through spdlog at its level.
