@@ -1,4 +1,4 @@
-# Three tiers (STYLE.md): unit (no DDS), dds (in-process, private domain), integration (real
+# Three tiers: unit (no DDS), dds (in-process, private domain), integration (real
 # processes on loopback). Each tier folder holds one subfolder per suite with its own CMakeLists.
 # harbour_add_test labels every case with its tier and its suite folder's name (ctest -L unit,
 # ctest -L waves); a suite's LABELS add topics.

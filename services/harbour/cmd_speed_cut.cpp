@@ -6,7 +6,8 @@
 // Two experiments, each in calm water and in the scenario's waves:
 //   straight — the boat runs on the berth heading (head seas) at --rpm until steady, then the
 //              rpm is cut to 0 at t = 0 and it coasts with the rudder amidships;
-//   docking  — the §7 demonstrator docks from --heading-deg; when it cuts the rpm (docked, or the
+//   docking  — the demonstrator (docs/pilot.md) docks from --heading-deg; when it cuts the rpm
+//   (docked, or the
 //              berth passed) the boat coasts for the rest of the record; t = 0 at the cut.
 // The wave forces are evaluated at the maneuvering pose; the pilot sees the published pose (plus
 // the wave-frequency displacement), as the processes do.

@@ -1,6 +1,6 @@
 #pragma once
-// The small main every harbour service has (STYLE.md "An executable"): parse flags into a config
-// struct, set up spdlog, build the node, run it, map failures to exit statuses:
+// The small main every harbour service has (docs/architecture.md, "How to add a process"): parse
+// flags into a config struct, set up spdlog, build the node, run it, map failures to exit statuses:
 //   bad flag or file (common::input_error, cxxopts errors) → one line "<prog>: <message>", exit 2
 //   any other exception                                   → "<prog>: <message>", exit 1
 //   SIGINT/SIGTERM                                        → the node returns, exit 0
