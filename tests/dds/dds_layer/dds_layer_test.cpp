@@ -321,3 +321,32 @@ TEST(dds_layer, data_available_callback_takes_on_the_receive_path)
     }
     EXPECT_TRUE(thrown);
 }
+
+// The monitor profile: a best-effort, keep-last observer (a dashboard) matches the lockstep's
+// reliable writers, sees the newest samples, and never makes them wait for it.
+TEST(dds_layer, monitor_reader_sees_the_newest_and_never_holds_the_writer)
+{
+    dds::participant pp(19);
+    dds::topic<harbour_msg_ShipState> topic(pp);
+    dds::writer<harbour_msg_ShipState> wr(pp, topic, dds::qos::state_stream_nonblocking());
+    dds::reader<harbour_msg_ShipState> monitor(pp, topic, dds::qos::monitor(4));
+    ASSERT_TRUE(wr.wait_for_readers(1, 5s));
+    harbour_msg_ShipState s{};
+    dds::set_string(s.vessel_id, "boat1");
+    // Far more than any writer history holds unacknowledged, with nobody taking: a reliable
+    // reader that never acknowledged would make try_write fail long before the end.
+    std::size_t refused = 0;
+    for (long long k = 0; k < 20000; ++k) {
+        s.step = k;
+        refused += wr.try_write(s) ? 0 : 1;
+    }
+    EXPECT_EQ(refused, 0u);
+    std::vector<harbour_msg_ShipState> got;
+    for (int i = 0; i < 100 && got.empty(); ++i) {
+        std::this_thread::sleep_for(10ms);
+        monitor.take(got);
+    }
+    ASSERT_FALSE(got.empty());
+    EXPECT_LE(got.size(), 4u); // KEEP_LAST 4: the rest was overwritten, not queued
+    EXPECT_EQ(got.back().step, 19999);
+}
