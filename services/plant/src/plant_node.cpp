@@ -140,13 +140,7 @@ struct plant_node::impl {
         return *vessels.back();
     }
 
-    void flush()
-    {
-        if (!acts.empty()) {
-            out.publish(acts);
-            acts.clear();
-        }
-    }
+    void flush() { out.flush(acts); }
 
     void take_controls()
     {
