@@ -28,6 +28,12 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CycloneDDS REQUIRED)
+# The navigation feed: GeographicLib's local tangent plane (Debian ships its find module outside
+# CMake's default path) and gpsd's client library (pkg-config only).
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBGPS REQUIRED IMPORTED_TARGET libgps)
 
 # The directory where every executable lands, so the CLI can find its sibling processes.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

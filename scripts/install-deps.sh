@@ -9,6 +9,8 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libspdlog-dev libfmt-dev libcxxopts-dev libsqlite3-dev sqlite3
   libtomlplusplus-dev nlohmann-json3-dev
+  libgeographiclib-dev libgps-dev gpsd gpsd-clients
+  clang libclang-rt-14-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
 )
