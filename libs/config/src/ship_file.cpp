@@ -4,6 +4,7 @@
 #include "harbour/config/toml_reader.hpp"
 #include "harbour/dynamics/model.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
@@ -101,6 +102,26 @@ dynamics::ship_params read_ship(const toml_document& doc)
     p.added.x_udot = added.number("x_udot_kg", bound::non_negative);
     p.added.y_vdot = added.number("y_vdot_kg", bound::non_negative);
     p.added.n_rdot = added.number("n_rdot_kgm2", bound::non_negative);
+
+    // Optional: where the GNSS antenna sits (the estimator's lever arm); absent means midship.
+    // Bounded by the hull's length and breadth so that a value in centimetres, or with the
+    // axes swapped on a long boat, is refused instead of shifting every fix.
+    if (const auto antenna = root.optional_table("antenna")) {
+        p.antenna.x_m = antenna->number("x_m");
+        p.antenna.y_m = antenna->number("y_m");
+        if (std::abs(p.antenna.x_m) > p.length_m) {
+            std::ostringstream why;
+            why << "must be within +-length_m (" << p.length_m << " m) of midship, got "
+                << p.antenna.x_m;
+            antenna->fail("x_m", why.str());
+        }
+        if (std::abs(p.antenna.y_m) > p.breadth_m) {
+            std::ostringstream why;
+            why << "must be within +-breadth_m (" << p.breadth_m << " m) of the centre line, got "
+                << p.antenna.y_m;
+            antenna->fail("y_m", why.str());
+        }
+    }
 
     doc.finish();
 

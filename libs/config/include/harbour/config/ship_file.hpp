@@ -12,9 +12,10 @@ namespace harbour::config {
 
 // Loads and checks a ship file. Every key is required (except where the file documents an
 // alternative), none may be unknown, every number must be finite and physical (no negative
-// mass, length, inertia, added mass; rpm_min ≤ rpm_max). Throws common::config_error
-// "FILE:LINE: KEY: PROBLEM" on the first problem. The result is accepted by
-// dynamics::plant_model's constructor.
+// mass, length, inertia, added mass; rpm_min ≤ rpm_max). The [antenna] table (x_m, y_m: the GNSS
+// antenna from midship, body frame) is optional and gives ship_params::antenna, else (0, 0).
+// Throws common::config_error "FILE:LINE: KEY: PROBLEM" on the first problem. The result is
+// accepted by dynamics::plant_model's constructor.
 dynamics::ship_params load_ship_file(const std::string& path);
 
 // The same from text in memory; `name` stands for the file in messages.

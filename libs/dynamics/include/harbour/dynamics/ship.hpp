@@ -41,6 +41,14 @@ struct added_mass {
     double n_rdot = 0.0; // −N_ṙ ≥ 0 adds to the yaw inertia
 };
 
+// Where the GNSS antenna sits, from midship in the body frame (m). The plant model does not use
+// it; the navigation estimator moves a fix from the antenna to midship with it
+// (docs/navigation.md, "The estimator"). Zero: the antenna is at midship.
+struct antenna_position {
+    double x_m = 0.0; // forward of midship, body x0 (m)
+    double y_m = 0.0; // to starboard of the centre line, body y0 (m)
+};
+
 struct ship_params {
     std::string name = "planing-9m45"; // for logs and reports only
     double rho = 1025.0; // water density (kg/m³)
@@ -55,6 +63,7 @@ struct ship_params {
     propulsion prop{};
     limits lim{};
     added_mass added{};
+    antenna_position antenna{};
 
     double mass_kg() const { return rho * displacement_m3; }
     double izz() const
