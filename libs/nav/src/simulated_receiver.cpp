@@ -41,12 +41,7 @@ void check_talker(const std::string& talker, const char* field)
 
 void check(const receiver_config& c)
 {
-    const auto& d = c.origin;
-    need(std::isfinite(d.lat_deg) && std::fabs(d.lat_deg) < 90.0,
-        "datum latitude must be finite and inside (-90, 90) deg");
-    need(std::isfinite(d.lon_deg) && std::fabs(d.lon_deg) <= 180.0,
-        "datum longitude must be finite and inside [-180, 180] deg");
-    need(std::isfinite(d.alt_m), "datum height must be finite");
+    check_datum(c.origin);
     need(std::isfinite(c.position_rate_hz) && c.position_rate_hz > 0.0,
         "position_rate_hz must be finite and > 0");
     need(std::isfinite(c.heading_rate_hz) && c.heading_rate_hz > 0.0,
@@ -69,9 +64,7 @@ void check(const receiver_config& c)
 
 simulated_receiver::simulated_receiver(receiver_config c)
     : config_((check(c), std::move(c)))
-    // The same tangent plane as nav::local_frame: GeographicLib's (east, north, up) is the
-    // harbour's (y, x, -). Points are placed at the datum's height, the water surface.
-    , frame_(config_.origin.lat_deg, config_.origin.lon_deg, config_.origin.alt_m)
+    , frame_(config_.origin)
     , rng_(config_.seed)
 {
 }
@@ -108,8 +101,9 @@ void simulated_receiver::sample_position(double t_s, const dynamics::state& s)
     v_north += n.sog_mps * unit_normal_(rng_);
     v_east += n.sog_mps * unit_normal_(rng_);
 
-    double lat = 0.0, lon = 0.0, h = 0.0;
-    frame_.Reverse(east, north, 0.0, lat, lon, h);
+    // On the datum's tangent plane at its height (the water surface); 1e6 m out at most.
+    const geo_point geo = frame_.reverse(north, east);
+    const double lat = geo.lat_deg, lon = geo.lon_deg;
     const double speed = std::hypot(v_north, v_east);
     std::optional<double> cog;
     if (speed >= min_cog_speed_mps) {
@@ -166,9 +160,10 @@ std::vector<timed_line> simulated_receiver::step(double t_s, const dynamics::sta
         || !std::isfinite(s.u) || !std::isfinite(s.v) || !std::isfinite(s.r)) {
         throw common::domain_error("simulated receiver: non-finite time or state");
     }
-    // The tangent plane stops meaning anything this far out; GeographicLib would still answer.
-    if (std::fabs(s.x) > 1e6 || std::fabs(s.y) > 1e6) {
-        throw common::domain_error("simulated receiver: boat more than 1000 km from the datum");
+    // The tangent plane stops meaning anything this far out (local_frame::max_range_m).
+    if (std::fabs(s.x) > local_frame::max_range_m / 2
+        || std::fabs(s.y) > local_frame::max_range_m / 2) {
+        throw common::domain_error("simulated receiver: boat more than 500 km from the datum");
     }
     if (started_ && t_s < last_t_s_) {
         throw common::domain_error("simulated receiver: time went backwards");

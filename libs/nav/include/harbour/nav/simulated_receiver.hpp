@@ -9,9 +9,9 @@
 // east; body x0 forward, y0 starboard, origin at midship; r positive bow to starboard.
 
 #include "harbour/dynamics/ship.hpp"
+#include "harbour/nav/local_frame.hpp"
 #include "harbour/nav/measurement.hpp"
 
-#include <GeographicLib/LocalCartesian.hpp>
 #include <cstdint>
 #include <deque>
 #include <random>
@@ -91,7 +91,7 @@ private:
     void push(double due_s, std::string line);
 
     receiver_config config_;
-    GeographicLib::LocalCartesian frame_;
+    local_frame frame_;
     std::mt19937_64 rng_;
     std::normal_distribution<double> unit_normal_{0.0, 1.0};
     bool started_ = false;
