@@ -363,6 +363,12 @@ rmc decode_rmc(fields& f)
     s.sog_kn = f.speed(6);
     s.cog_true_deg = f.angle(7);
     s.date = f.date_ddmmyy(8);
+    // Some talkers (the Saab R4) leave out the variation's E/W field when the variation is
+    // empty, so the mode indicator comes one field early: 11 fields, the last a mode letter.
+    if (f.size() == 11 && f[9].empty() && f[10].size() == 1 && f[10][0] != 'E' && f[10][0] != 'W') {
+        s.mode = f.one_of(10, faa_modes);
+        return s;
+    }
     s.magnetic_variation_deg = f.east_west(9);
     s.mode = f.one_of(11, faa_modes);
     s.nav_status = f.one_of(12, nav_statuses);
