@@ -21,9 +21,8 @@ int main(int argc, char** argv)
             "FILE: the default model (JSON, `harbour train --out`) for every vessel without one "
             "of its own; ID=FILE: vessel ID's own model (repeatable). Without any, ModelUpdates "
             "bring them",
-            cxxopts::value<std::vector<std::string>>())("stale-after",
-            "real time: a ShipState older than this many seconds when answered gets rpm 0 (s)",
-            cxxopts::value<std::string>()->default_value("0.5"));
+            cxxopts::value<std::vector<std::string>>());
+        harbour::node::add_stale_after_flag(options);
         harbour::node::add_name_flag(options,
             "commander name: origin of its RunEvents, matched against RunControl.commander",
             "controller");
@@ -39,11 +38,7 @@ int main(int argc, char** argv)
         opt.commander.vessel = flags.vessel;
         opt.commander.name = harbour::node::read_name_flag(result);
         opt.commander.listener_dispatch = harbour::node::read_dispatch_listener(result);
-        opt.policy.stale_after_s = harbour::common::parse_number(
-            result["stale-after"].as<std::string>(), "--stale-after");
-        if (!(opt.policy.stale_after_s > 0.0 && opt.policy.stale_after_s <= 3600.0)) {
-            throw harbour::common::input_error("--stale-after: must be in (0, 3600] s");
-        }
+        opt.commander.stale_after_s = harbour::node::read_stale_after(result);
         // The limits come from the ship file, so the network is never obeyed beyond what the
         // plant (or the boat) would apply.
         opt.policy.lim = harbour::node::load_ship(flags.config).lim;

@@ -18,6 +18,7 @@ int main(int argc, char** argv)
             "commander name: origin of its RunEvents, matched against RunControl.commander",
             "pilot");
         harbour::node::add_dispatch_flag(options);
+        harbour::node::add_stale_after_flag(options);
         const auto parsed = harbour::node::parse_flags(options, argc, argv);
         if (!parsed) {
             return 0;
@@ -33,6 +34,7 @@ int main(int argc, char** argv)
         opt.name = harbour::node::read_name_flag(result);
         opt.source = harbour::commander::command_source::pilot;
         opt.listener_dispatch = harbour::node::read_dispatch_listener(result);
+        opt.stale_after_s = harbour::node::read_stale_after(result);
         harbour::node::setup_logging(opt.name, flags.log_level);
 
         const harbour::guidance::pilot_gains gains;

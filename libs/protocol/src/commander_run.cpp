@@ -111,9 +111,47 @@ void commander_side::fault(
         fmt::format("{} run {}: FAULT at step {}: {}", v.id, s.run_id, s.step, reason));
 }
 
-// The docking check on a state (every state, in order), false when the run ended here.
-bool commander_side::check(vessel_memory& v, const state_sample& s, actions& out)
+std::string commander_side::no_state_reason(const vessel_memory& v, const arrived_state& a) const
 {
+    const auto& s = a.state;
+    const state_needs need = policy_->needs(v.id);
+    if (need.pose && (s.valid & valid_pose) == 0) {
+        return "pose not valid";
+    }
+    if (need.velocity && (s.valid & valid_velocity) == 0) {
+        return "velocity not valid";
+    }
+    if (a.age_s && !(*a.age_s <= settings_.stale_after_s)) {
+        return fmt::format(
+            "ShipState is {:.2f} s old (> {:.2f} s)", *a.age_s, settings_.stale_after_s);
+    }
+    return {};
+}
+
+// The docking check on a state (every state, in order), false when the run ended here or the
+// state was no state (answered already).
+bool commander_side::check(vessel_memory& v, const arrived_state& a, actions& out)
+{
+    const auto& s = a.state;
+    if (const auto why = no_state_reason(v, a); !why.empty()) {
+        ++counters_.no_state;
+        if (a.age_s && !(*a.age_s <= settings_.stale_after_s)) {
+            ++counters_.stale;
+        }
+        if (!v.no_state) {
+            out.log(log_level::warn,
+                fmt::format("{} run {} step {}: no state: {}: rpm 0, rudder held at {:.1f}°", v.id,
+                    s.run_id, s.step, why, v.last_rudder_rad * 180.0 / std::numbers::pi));
+        }
+        v.no_state = true;
+        publish_command(v, s, dynamics::command{v.last_rudder_rad, 0.0}, out);
+        return false;
+    }
+    if (v.no_state) {
+        v.no_state = false;
+        out.log(log_level::info,
+            fmt::format("{} run {} step {}: steering again", v.id, s.run_id, s.step));
+    }
     if (!finite(s.s) || !std::isfinite(s.t_s)) {
         fault(v, s,
             fmt::format("non-finite ShipState at step {} (x {}, y {}, psi {})", s.step, s.s.x,
@@ -150,7 +188,7 @@ void commander_side::answer(vessel_memory& v, const arrived_state& a, actions& o
     info.step = s.step;
     info.t_s = s.t_s;
     info.realtime = v.realtime.count(s.run_id) != 0;
-    info.age_s = a.age_s;
+    info.age_s = a.age_s.value_or(0.0);
     info.pose_valid = (s.valid & valid_pose) != 0;
     info.velocity_valid = (s.valid & valid_velocity) != 0;
     dynamics::command c;
@@ -169,6 +207,7 @@ void commander_side::answer(vessel_memory& v, const arrived_state& a, actions& o
             out);
         return;
     }
+    v.last_rudder_rad = c.rudder_rad;
     publish_command(v, s, c, out);
 }
 
@@ -205,6 +244,8 @@ bool commander_side::take_one(const arrived_state& a, actions& out)
     }
     if (s.run_id != v.current_run) {
         v.current_run = s.run_id;
+        v.last_rudder_rad = 0.0;
+        v.no_state = false;
         ++counters_.runs;
         policy_->on_run_start(v.id, s.run_id);
     }
@@ -216,7 +257,7 @@ bool commander_side::take_one(const arrived_state& a, actions& out)
         v.have_pending = true;
         return false;
     }
-    return check(v, s, out);
+    return check(v, a, out);
 }
 
 void commander_side::on_states(std::span<const arrived_state> states, actions& out)
@@ -256,7 +297,7 @@ void commander_side::on_goal(const goal_sample& g, actions& out)
     if (v.have_pending && goal_for(v, v.pending.state.run_id)
         && v.done.count(v.pending.state.run_id) == 0) {
         v.have_pending = false;
-        if (check(v, v.pending.state, out)) {
+        if (check(v, v.pending, out)) {
             answer(v, v.pending, out);
         }
     }

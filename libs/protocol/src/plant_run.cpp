@@ -82,6 +82,9 @@ state_sample plant_vessel::make_state() const
     m.s.r = s_.r;
     m.source = state_source::simulation;
     m.valid = valid_pose | valid_velocity;
+    if (ph_ == phase::realtime && settings_.utc_now_ns) {
+        m.measured_ns = settings_.utc_now_ns();
+    }
     return m;
 }
 

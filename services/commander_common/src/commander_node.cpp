@@ -36,6 +36,7 @@ protocol::commander_settings settings_of(const commander_options& o)
     s.name = o.name;
     s.vessel = o.vessel;
     s.source = to_protocol(o.source);
+    s.stale_after_s = o.stale_after_s;
     return s;
 }
 } // namespace
@@ -119,11 +120,13 @@ struct commander_node::impl {
     void take_states()
     {
         arrived.clear();
+        // dds_time() is the UTC wall clock the measurement times are on.
         const dds_time_t now = dds_time();
-        r_state.take_each([&](const harbour_msg_ShipState& m, const dds_sample_info_t& info) {
-            const double age = info.source_timestamp > 0
-                ? std::max(0.0, static_cast<double>(now - info.source_timestamp) * 1e-9)
-                : 0.0;
+        r_state.take_each([&](const harbour_msg_ShipState& m, const dds_sample_info_t&) {
+            std::optional<double> age;
+            if (m.measured_ns > 0) {
+                age = std::max(0.0, static_cast<double>(now - m.measured_ns) * 1e-9);
+            }
             arrived.push_back(protocol::arrived_state{node::to_domain(m), age});
         });
         if (!arrived.empty()) {
@@ -140,9 +143,11 @@ struct commander_node::impl {
         }();
         return fmt::format(
             "{} summary: runs {} (docked {}, fault {}); states in {} (ignored {}, skipped {}, "
-            "repeated {}, waited for goal {}); commands out {}; goals in {}; deferred writes {}",
+            "repeated {}, waited for goal {}, no state {} of which stale {}); commands out {}; "
+            "goals in {}; deferred writes {}",
             opt.name, c.runs, c.docked, c.faults, c.states_in, c.states_ignored, c.states_skipped,
-            c.states_repeated, c.waited_for_goal, c.commands_out, c.goals_in, n.deferred_writes());
+            c.states_repeated, c.waited_for_goal, c.no_state, c.stale, c.commands_out, c.goals_in,
+            n.deferred_writes());
     }
 };
 

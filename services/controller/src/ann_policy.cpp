@@ -160,12 +160,7 @@ dynamics::command ann_policy::decide(
     if (offers_.load(std::memory_order_acquire) != mem.seen_offers) {
         take_offered(ctx, mem);
     }
-    if (ctx.run_id != mem.run_id) {
-        mem.last_rudder_rad = 0.0;
-        mem.stale = false;
-        mem.incomplete = false;
-        mem.run_id = ctx.run_id;
-    }
+    mem.run_id = ctx.run_id;
     const controller_model* current = mem.model.get();
     if (current == nullptr) {
         ++counters_.no_model;
@@ -176,36 +171,6 @@ dynamics::command ann_policy::decide(
         }
         return dynamics::command{0.0, 0.0};
     }
-    if (ctx.realtime && ctx.age_s > opt_.stale_after_s) {
-        ++counters_.stale;
-        if (!mem.stale) {
-            spdlog::warn("{} run {} step {}: ShipState is {:.2f} s old (> {:.2f} s): rpm 0, "
-                         "rudder held at {:.1f}°",
-                ctx.vessel, ctx.run_id, ctx.step, ctx.age_s, opt_.stale_after_s,
-                mem.last_rudder_rad * 180.0 / std::numbers::pi);
-        }
-        mem.stale = true;
-        return dynamics::command{mem.last_rudder_rad, 0.0};
-    }
-    if (mem.stale) {
-        mem.stale = false;
-        spdlog::info(
-            "{} run {} step {}: fresh ShipState again, steering", ctx.vessel, ctx.run_id, ctx.step);
-    }
-    // The network would be fed a default in place of what was not measured: hold instead.
-    const bool needs_velocity = current->features != ann::feature_set::paper;
-    if (!ctx.pose_valid || (needs_velocity && !ctx.velocity_valid)) {
-        ++counters_.incomplete;
-        if (!mem.incomplete) {
-            spdlog::warn("{} run {} step {}: ShipState without valid {} ({} features need it): "
-                         "rpm 0, rudder held at {:.1f}°",
-                ctx.vessel, ctx.run_id, ctx.step, ctx.pose_valid ? "velocity" : "pose",
-                ann::to_string(current->features), mem.last_rudder_rad * 180.0 / std::numbers::pi);
-        }
-        mem.incomplete = true;
-        return dynamics::command{mem.last_rudder_rad, 0.0};
-    }
-    mem.incomplete = false;
     dynamics::command c;
     try {
         c = predict_command(*current, s, g);
@@ -227,21 +192,25 @@ dynamics::command ann_policy::decide(
         c.rpm = std::clamp(c.rpm, lim.rpm_min, lim.rpm_max);
     }
     ++counters_.answered;
-    mem.last_rudder_rad = c.rudder_rad;
     return c;
+}
+
+protocol::state_needs ann_policy::needs(std::string_view vessel) const
+{
+    const auto m = model_for(vessel);
+    return protocol::state_needs{true, !m || m->features != ann::feature_set::paper};
 }
 
 std::string ann_policy::summary(std::string_view vessel) const
 {
     const auto& c = counters_;
     const auto m = model_for(vessel);
-    return fmt::format("network answers {} (rudder clamped {}, rpm clamped {}); stale states {}; "
-                       "incomplete states {}; "
+    return fmt::format("network answers {} (rudder clamped {}, rpm clamped {}); "
                        "before any model {}; non-finite outputs {}; model swaps {}; model {}; "
                        "vessel models {}",
-        c.answered.load(), c.rudder_clamped.load(), c.rpm_clamped.load(), c.stale.load(),
-        c.incomplete.load(), c.no_model.load(), c.non_finite.load(), c.swaps.load(),
-        m ? m->describe() : std::string("none"), c.vessel_models.load());
+        c.answered.load(), c.rudder_clamped.load(), c.rpm_clamped.load(), c.no_model.load(),
+        c.non_finite.load(), c.swaps.load(), m ? m->describe() : std::string("none"),
+        c.vessel_models.load());
 }
 
 } // namespace harbour::controller

@@ -228,6 +228,10 @@ protocol::state_sample to_domain(const harbour_msg_ShipState& m)
     d.lat_deg = m.lat_deg;
     d.lon_deg = m.lon_deg;
     d.fix_quality = m.fix_quality;
+    d.measured_ns = m.measured_ns;
+    d.h_accuracy_m = m.h_accuracy_m;
+    d.datum_lat_deg = m.datum_lat_deg;
+    d.datum_lon_deg = m.datum_lon_deg;
     return d;
 }
 
@@ -249,6 +253,10 @@ void to_wire(const protocol::state_sample& d, harbour_msg_ShipState& m)
     m.lat_deg = d.lat_deg;
     m.lon_deg = d.lon_deg;
     m.fix_quality = d.fix_quality;
+    m.measured_ns = d.measured_ns;
+    m.h_accuracy_m = d.h_accuracy_m;
+    m.datum_lat_deg = d.datum_lat_deg;
+    m.datum_lon_deg = d.datum_lon_deg;
 }
 
 protocol::command_sample to_domain(const harbour_msg_ShipCommand& m)

@@ -83,6 +83,23 @@ std::string read_name_flag(const cxxopts::ParseResult& result)
     return name;
 }
 
+void add_stale_after_flag(cxxopts::Options& options)
+{
+    options.add_options()("stale-after",
+        "a ShipState older than this many seconds by its measurement time is not steered on: "
+        "rpm 0, rudder held (any mode; lockstep states have no measurement time)",
+        cxxopts::value<std::string>()->default_value("0.5"));
+}
+
+double read_stale_after(const cxxopts::ParseResult& result)
+{
+    const double s = common::parse_number(result["stale-after"].as<std::string>(), "--stale-after");
+    if (!(s > 0.0 && s <= 3600.0)) {
+        throw common::input_error("--stale-after: must be in (0, 3600] s");
+    }
+    return s;
+}
+
 bool read_dispatch_listener(const cxxopts::ParseResult& result)
 {
     const auto d = result["dispatch"].as<std::string>();

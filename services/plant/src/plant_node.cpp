@@ -78,6 +78,7 @@ struct plant_node::impl {
         settings.name = opt.name;
         settings.wait_for = opt.wait_for;
         settings.min_state_readers = opt.min_state_readers;
+        settings.utc_now_ns = [] { return static_cast<std::int64_t>(dds_time()); };
         out.n = &n;
         out.state = &w_state;
         out.event = &w_event;

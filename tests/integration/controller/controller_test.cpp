@@ -127,7 +127,7 @@ public:
         w_update_.write(u);
     }
 
-    // Plays the plant for one state, stamped `age` in the past (DDS source timestamp).
+    // Plays the plant for one state measured `age` ago (a real-time plant's stamp).
     void fake_state(std::uint32_t run, long long step, std::chrono::nanoseconds age)
     {
         if (!w_state_) {
@@ -140,7 +140,8 @@ public:
         s.t = 0.1 * static_cast<double>(step);
         s.u = 2.0;
         s.valid = harbour_msg_STATE_VALID_POSE | harbour_msg_STATE_VALID_VELOCITY;
-        dds::check(dds_write_ts(w_state_->handle(), &s, dds_time() - age.count()), "dds_write_ts");
+        s.measured_ns = dds_time() - age.count();
+        w_state_->write(s);
     }
     bool wait_state_reader(std::chrono::nanoseconds timeout)
     {
@@ -566,7 +567,8 @@ TEST(controller, stale_state_in_real_time_gets_rpm_0)
     EXPECT_TRUE(controller->wait_output("old (> 0.50 s): rpm 0", 2s)) << controller->output();
     controller->signal(SIGTERM);
     EXPECT_EQ(controller->wait_exit(5s), 0);
-    EXPECT_NE(controller->output().find("stale states 1"), std::string::npos);
+    EXPECT_NE(controller->output().find("no state 1 of which stale 1"), std::string::npos)
+        << controller->output();
 }
 
 // A network whose output overflows: FAULT from the controller, that step answered with rpm 0,

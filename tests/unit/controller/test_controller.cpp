@@ -159,34 +159,17 @@ TEST(ann_policy, clamps_to_the_ship_limits_and_counts)
     EXPECT_NE(q.summary().find("rudder clamped 2, rpm clamped 2"), std::string::npos);
 }
 
-TEST(ann_policy, stale_real_time_state_gives_rpm_0_with_rudder_held)
-{
-    ctl::ann_policy p({}, ctl::prepare(constant_model(0.2, 500), "m", 1, "m"));
-    EXPECT_DOUBLE_EQ(p.decide(step(0, true, 0.01), somewhere, berth).rpm, 500.0);
-    const auto c = p.decide(step(1, true, 0.8), somewhere, berth);
-    EXPECT_DOUBLE_EQ(c.rpm, 0.0);
-    EXPECT_DOUBLE_EQ(c.rudder_rad, 0.2);
-    // Lockstep never goes stale (the plant waits for the answer).
-    EXPECT_DOUBLE_EQ(p.decide(step(2, false, 5.0), somewhere, berth).rpm, 500.0);
-    EXPECT_EQ(p.counters().stale.load(), 1u);
-}
-
-TEST(ann_policy, state_without_what_the_model_needs_gives_rpm_0)
+TEST(ann_policy, the_paper_features_need_the_pose_the_others_velocity_too)
 {
     ctl::ann_policy paper({}, ctl::prepare(constant_model(0.2, 500), "p", 1, "p"));
     ctl::ann_policy kin(
         {}, ctl::prepare(constant_model(0.2, 500, ann::feature_set::kinematic), "k", 1, "k"));
-    auto no_velocity = step(1);
-    no_velocity.velocity_valid = false;
-    auto no_pose = step(2);
-    no_pose.pose_valid = false;
-    EXPECT_DOUBLE_EQ(paper.decide(no_velocity, somewhere, berth).rpm, 500.0); // x, y, ψ only
-    EXPECT_DOUBLE_EQ(paper.decide(no_pose, somewhere, berth).rpm, 0.0);
-    EXPECT_DOUBLE_EQ(kin.decide(step(0), somewhere, berth).rpm, 500.0);
-    const auto held = kin.decide(no_velocity, somewhere, berth);
-    EXPECT_DOUBLE_EQ(held.rpm, 0.0);
-    EXPECT_DOUBLE_EQ(held.rudder_rad, 0.2);
-    EXPECT_EQ(kin.counters().incomplete.load(), 1u);
+    ctl::ann_policy none({}, nullptr);
+    EXPECT_TRUE(paper.needs("boat1").pose);
+    EXPECT_FALSE(paper.needs("boat1").velocity);
+    EXPECT_TRUE(kin.needs("boat1").pose);
+    EXPECT_TRUE(kin.needs("boat1").velocity);
+    EXPECT_TRUE(none.needs("boat1").velocity); // no model: answered rpm 0 anyway
 }
 
 TEST(ann_policy, non_finite_output_is_a_domain_error)

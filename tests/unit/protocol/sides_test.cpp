@@ -133,6 +133,66 @@ TEST_F(commander_fixture, policy_failure_and_bad_inputs_fault_with_rpm_0)
     EXPECT_NE(events()[1].reason.find("non-finite ShipState"), std::string::npos);
 }
 
+TEST_F(commander_fixture, no_state_is_answered_rpm_0_with_the_rudder_held_in_any_mode)
+{
+    side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
+    const auto arrive = [&](hp::state_sample s, std::optional<double> age) {
+        std::vector<hp::arrived_state> a{{std::move(s), age}};
+        side.on_states(a, out);
+    };
+    arrive(state_at(1, 0), 0.01);
+    arrive(state_at(1, 1), 0.01);
+    const double steered = commands().back().c.rudder_rad;
+    ASSERT_GT(steered, 0.0);
+    // A feed that lost its fix: pose not valid, values meaningless (even at the berth, or NaN).
+    auto lost = state_at(1, 2, 75.0, 35.0, 15.0 * deg);
+    lost.valid = hp::valid_velocity;
+    arrive(lost, 0.01);
+    auto nan_pose = state_at(1, 3, std::nan(""));
+    nan_pose.valid = hp::valid_velocity;
+    arrive(nan_pose, 0.01);
+    // Too old by its measurement time, whatever the run's mode.
+    arrive(state_at(1, 4), 0.8);
+    // No measurement time (a lockstep step): never stale.
+    arrive(state_at(1, 5), std::nullopt);
+    const auto c = commands();
+    ASSERT_EQ(c.size(), 6u);
+    for (std::size_t k = 2; k <= 4; ++k) {
+        EXPECT_DOUBLE_EQ(c[k].c.rpm, 0.0) << "step " << k;
+        EXPECT_DOUBLE_EQ(c[k].c.rudder_rad, steered) << "held, step " << k;
+    }
+    EXPECT_DOUBLE_EQ(c[5].c.rpm, 500.0);
+    EXPECT_TRUE(events().empty()) << "neither DOCKED nor FAULT on no state";
+    EXPECT_EQ(policy.calls, 3);
+    EXPECT_EQ(side.counters().no_state, 3u);
+    EXPECT_EQ(side.counters().stale, 1u);
+    int said = 0;
+    for (const auto& l : out.all<hp::log_line>()) {
+        said += l.text.find("no state") != std::string::npos;
+    }
+    EXPECT_EQ(said, 1) << "said once per stretch";
+}
+
+TEST_F(commander_fixture, a_policy_that_needs_only_the_pose_steers_without_velocity)
+{
+    struct pose_only : counting_policy {
+        hp::state_needs needs(std::string_view) const override { return {true, false}; }
+    } p;
+    hp::commander_side pose_side{hp::commander_settings{}, &p};
+    pose_side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
+    auto s = state_at(1, 0);
+    s.valid = hp::valid_pose;
+    std::vector<hp::arrived_state> a{{s, 0.0}};
+    pose_side.on_states(a, out);
+    ASSERT_EQ(commands().size(), 1u);
+    EXPECT_DOUBLE_EQ(commands()[0].c.rpm, 500.0);
+    // The default policy needs velocity too.
+    side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
+    side.on_states(a, out);
+    ASSERT_EQ(commands().size(), 2u);
+    EXPECT_DOUBLE_EQ(commands()[1].c.rpm, 0.0);
+}
+
 TEST_F(commander_fixture, of_a_batch_only_the_newest_state_per_vessel_is_answered)
 {
     side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);

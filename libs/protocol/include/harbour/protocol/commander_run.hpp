@@ -8,6 +8,13 @@
 // listens stops driving). A state seen again (the plant re-sends an unanswered one) gets the same
 // answer again, without asking the policy twice.
 //
+// No state. A state the policy cannot steer on — its pose, or a velocity the policy needs, not
+// valid, or older than stale_after_s by its own measurement time — is "no state", whatever the
+// run's mode and wherever the state came from: answered with rpm 0 and the rudder held where the
+// policy last put it, counted, said once per stretch, and neither checked for docking nor taken
+// as a FAULT (a navigation feed that loses its fix is not a broken boat). A lockstep state has
+// no measurement time and is never stale.
+//
 // The pilot and the ANN controller are this with different policies. No DDS, no threads.
 
 #include "harbour/protocol/types.hpp"
@@ -15,6 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -30,18 +38,30 @@ struct step_info {
     std::int64_t step = 0;
     double t_s = 0.0; // sim time of the state (s)
     bool realtime = false; // the run's RunControl asked for real time (false if not seen)
-    // Wall time from the writer's source timestamp to now (s, ≥ 0): how old the state is when
-    // answered. Meaningful on one host or with synchronised clocks; 0 when unknown.
+    // Wall time from the state's measurement to now (s, ≥ 0): how old the state is when answered.
+    // Meaningful on one host or with synchronised clocks; 0 when unknown (a lockstep step).
     double age_s = 0.0;
     // Whether x, y, psi and u, v, r were measured (a GNSS feed may lack some).
     bool pose_valid = true;
     bool velocity_valid = true;
 };
 
+// The parts of a state a policy steers on.
+struct state_needs {
+    bool pose = true; // x, y, psi
+    bool velocity = true; // u, v, r
+};
+
 // State → command. Called one at a time, never concurrently with itself.
 class policy {
 public:
     virtual ~policy() = default;
+    // What the policy needs of a state of `vessel`; a state lacking it is not given to it.
+    virtual state_needs needs(std::string_view vessel) const
+    {
+        (void)vessel;
+        return state_needs{};
+    }
     // The command for state `s` of a run heading for `goal`. May throw common::domain_error
     // (the run then ends FAULT with its message).
     virtual dynamics::command command(const dynamics::state& s, const guidance::docking_goal& goal)
@@ -70,6 +90,8 @@ struct commander_settings {
     std::string name = "pilot"; // origin of its RunEvents; runs naming another commander are left
     std::string vessel; // answer only this vessel; empty: every vessel
     command_source source = command_source::pilot;
+    // A state older than this by its measurement time is no state (s).
+    double stale_after_s = 0.5;
 };
 
 struct commander_counters {
@@ -78,6 +100,8 @@ struct commander_counters {
     std::uint64_t states_skipped = 0; // real time: superseded by a newer state before answered
     std::uint64_t states_repeated = 0; // a state answered before came again: same answer re-sent
     std::uint64_t waited_for_goal = 0; // states that arrived before their run's DockingGoal
+    std::uint64_t no_state = 0; // answered with rpm 0: not valid or stale (see above)
+    std::uint64_t stale = 0; // of those, too old by their measurement time
     std::uint64_t commands_out = 0;
     std::uint64_t goals_in = 0;
     std::uint64_t runs = 0;
@@ -85,10 +109,11 @@ struct commander_counters {
     std::uint64_t faults = 0;
 };
 
-// A state as it arrived, with its age (see step_info::age_s).
+// A state as it arrived, with its age: wall time from its measurement (state_sample::
+// measured_ns) to its arrival (s, ≥ 0); none when it has no measurement time.
 struct arrived_state {
     state_sample state;
-    double age_s = 0.0;
+    std::optional<double> age_s;
 };
 
 class commander_side {
@@ -118,6 +143,8 @@ private:
         std::uint32_t answered_run = 0;
         std::int64_t answered_step = -1;
         dynamics::command answer{};
+        double last_rudder_rad = 0.0; // the policy's last rudder in this run, held on no state
+        bool no_state = false; // the last state was no state (said once per stretch)
         std::set<std::uint32_t> done; // runs this commander ended (DOCKED/FAULT)
         std::set<std::uint32_t> others; // runs whose RunControl names another commander
         std::set<std::uint32_t> realtime; // runs whose RunControl asked for real time
@@ -134,7 +161,9 @@ private:
     void publish_event(
         const state_sample& s, event_kind kind, const std::string& reason, actions& out);
     void fault(vessel_memory& v, const state_sample& s, const std::string& reason, actions& out);
-    bool check(vessel_memory& v, const state_sample& s, actions& out);
+    // Why `a` cannot be steered on; empty if it can.
+    std::string no_state_reason(const vessel_memory& v, const arrived_state& a) const;
+    bool check(vessel_memory& v, const arrived_state& a, actions& out);
     void answer(vessel_memory& v, const arrived_state& a, actions& out);
     // Returns true if the state still needs a policy answer.
     bool take_one(const arrived_state& a, actions& out);

@@ -19,6 +19,7 @@
 #include "harbour/protocol/types.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -41,6 +42,9 @@ struct plant_settings {
     double resend_max_s = 1.0;
     // Real time: at most this many overdue steps are integrated in one go.
     int max_catch_up_steps = 50;
+    // Real time: the UTC wall clock (ns since the Unix epoch) a step's state is stamped with as
+    // its measurement time; unset: not stamped (measured_ns 0, never judged stale).
+    std::function<std::int64_t()> utc_now_ns;
 };
 
 // What a user of the plant cares about; shared by every vessel of a plant.

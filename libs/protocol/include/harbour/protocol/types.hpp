@@ -101,6 +101,11 @@ struct state_sample {
     std::uint32_t valid = valid_pose | valid_velocity;
     double lat_deg = 0.0, lon_deg = 0.0; // WGS-84, when valid_geo
     std::uint8_t fix_quality = 0; // NMEA GGA fix quality, when valid_geo
+    // When it was measured, UTC wall clock (ns since the Unix epoch); 0: no wall time (a
+    // lockstep step, which cannot go stale: the plant waits for its answer).
+    std::int64_t measured_ns = 0;
+    double h_accuracy_m = 0.0; // 1-σ horizontal position accuracy (m); 0 exact, < 0 unknown
+    double datum_lat_deg = 0.0, datum_lon_deg = 0.0; // WGS-84 origin of x, y, when valid_geo
 };
 
 // ShipCommand answering state k.

@@ -37,6 +37,8 @@ struct commander_options {
     // the loop thread after a waitset wake. Either way the policy and the attach() callbacks run
     // one at a time, under the node's lock, never concurrently.
     bool listener_dispatch = true;
+    // A state older than this by its measurement time is answered rpm 0, rudder held (s).
+    double stale_after_s = 0.5;
 };
 
 class commander_node {

@@ -33,9 +33,6 @@ namespace harbour::controller {
 
 struct policy_options {
     dynamics::limits lim; // from the ship file: |rudder| ≤ rudder_max_rad, rpm in [min, max]
-    // Real time: a ShipState older than this when it is answered (wall time since the plant
-    // wrote it, DDS source timestamp) is not steered on: rpm 0, rudder held (s).
-    double stale_after_s = 0.5;
 };
 
 // Counts a user cares about, printed in the exit summary. Readable from any thread.
@@ -43,8 +40,6 @@ struct policy_counters {
     std::atomic<std::uint64_t> answered{0}; // states answered by the network
     std::atomic<std::uint64_t> rudder_clamped{0}; // network rudder beyond ±rudder_max_rad
     std::atomic<std::uint64_t> rpm_clamped{0}; // network rpm outside [rpm_min, rpm_max]
-    std::atomic<std::uint64_t> stale{0}; // real time: states too old → rpm 0
-    std::atomic<std::uint64_t> incomplete{0}; // state lacks a quantity the model needs → rpm 0
     std::atomic<std::uint64_t> no_model{0}; // states that came before any model → rpm 0
     std::atomic<std::uint64_t> non_finite{0}; // network gave NaN/inf → FAULT
     // A vessel's model replaced by another between two of its steps (its first model is not a
@@ -75,8 +70,10 @@ public:
     ann_policy(policy_options options, std::shared_ptr<const controller_model> initial,
         vessel_models own = {});
 
-    // The policy proper. command() is the context-free form (lockstep assumptions: never stale;
-    // vessel "": the default model).
+    // The policy proper. command() is the context-free form (vessel "": the default model). A
+    // state that is not valid or stale never reaches it (commander_side answers it rpm 0).
+    // needs(): the paper's features steer on the pose alone, the others on velocity too.
+    protocol::state_needs needs(std::string_view vessel) const override;
     dynamics::command command(const dynamics::state& s, const guidance::docking_goal& g) override;
     dynamics::command command_at(const commander::step_info& info, const dynamics::state& s,
         const guidance::docking_goal& g) override;
@@ -111,9 +108,6 @@ public:
 private:
     struct vessel_memory {
         std::string id;
-        double last_rudder_rad = 0.0; // held while states are stale
-        bool stale = false; // the last answer was a stale-state rpm 0
-        bool incomplete = false; // the last answer was an incomplete-state rpm 0
         std::uint32_t run_id = 0;
         // The model answering this vessel (its own or the default), and offers_ when it was
         // chosen: a later offer() makes the next step look again.

@@ -42,6 +42,10 @@ std::string read_name_flag(const cxxopts::ParseResult& result);
 // Adds --dispatch listener|waitset (where a node handles its hot-path samples: on Cyclone's
 // receive thread, or on its own loop thread after a waitset wake).
 void add_dispatch_flag(cxxopts::Options& options);
+// Adds --stale-after S (a commander: a ShipState older than S seconds by its measurement time is
+// no state: rpm 0, rudder held) and reads it, checked to (0, 3600].
+void add_stale_after_flag(cxxopts::Options& options);
+double read_stale_after(const cxxopts::ParseResult& result);
 // True for "listener" (the default). Throws common::input_error for anything else.
 bool read_dispatch_listener(const cxxopts::ParseResult& result);
 
