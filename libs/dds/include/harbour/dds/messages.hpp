@@ -33,6 +33,11 @@ HARBOUR_DDS_TOPIC(harbour_msg_Presence, "harbour_Presence", false);
 
 #undef HARBOUR_DDS_TOPIC
 
+// The simulated boat's true state when the plant feeds a simulated receiver instead of
+// publishing ShipState itself (docs/navigation.md): the ShipState type on a topic of its own, so
+// that commanders never see it and the logger keeps it beside the feed's states.
+inline constexpr const char* truth_topic_name = "harbour_ShipStateTruth";
+
 // Copies s into a bounded IDL string field (char[N]). Throws std::length_error if it does not
 // fit (N−1 characters), rather than truncating a key silently.
 template <std::size_t N> void set_string(char (&field)[N], std::string_view s)
