@@ -94,6 +94,8 @@ public:
     void finish(const handler& on);
 
     const reader_counts& counts() const { return counts_; }
+    // The 1-based line the next byte belongs to.
+    std::size_t line() const { return line_; }
     const reader_options& options() const { return options_; }
 
 private:
