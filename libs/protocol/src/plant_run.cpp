@@ -216,7 +216,11 @@ void plant_vessel::start_run(const run_control& rc, wall_time now, actions& out)
     held_ = false;
     participants_ = {};
     commander_ = rc.commander.empty() ? std::string("commander") : rc.commander;
-    const std::string bad = invalid_control(rc);
+    std::string bad = invalid_control(rc);
+    if (bad.empty() && settings_.realtime_only && rc.mode == step_mode::lockstep) {
+        bad = "lockstep, but this plant feeds a simulated receiver: its states reach the "
+              "commander through the navigation feed on the wall clock; run in real time";
+    }
     if (!bad.empty()) {
         ++counters_.controls_rejected;
         publish_event(rc.run_id, event_kind::fault, "invalid RunControl: " + bad, out);

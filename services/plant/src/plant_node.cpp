@@ -5,6 +5,7 @@
 
 #include "harbour/plant/plant_node.hpp"
 
+#include "harbour/nmea_out/nmea_out.hpp"
 #include "harbour/node/convert.hpp"
 #include "harbour/node/outlet.hpp"
 #include "harbour/node/presence.hpp"
@@ -37,6 +38,17 @@ struct plant_node::impl {
     dds::reader<harbour_msg_RunEvent> r_event;
     dds::writer<harbour_msg_ShipState> w_state;
     dds::writer<harbour_msg_RunEvent> w_event;
+    // The simulated receiver: the true state's topic, the sentences' way out, one receiver per
+    // vessel and run (none without opt.receiver).
+    std::optional<dds::topic<harbour_msg_ShipState>> t_truth;
+    std::optional<dds::writer<harbour_msg_ShipState>> w_truth;
+    std::unique_ptr<nmea_out::output> nmea;
+    struct vessel_receiver {
+        std::uint32_t run_id = 0;
+        std::unique_ptr<nav::simulated_receiver> rx;
+    };
+    std::map<std::string, vessel_receiver, std::less<>> receivers;
+    std::uint64_t nmea_lines = 0;
     dds::read_condition c_control, c_command, c_wave, c_event;
     node::presence_link presence;
     node::outlet out;
@@ -82,6 +94,17 @@ struct plant_node::impl {
         out.n = &n;
         out.state = &w_state;
         out.event = &w_event;
+        if (opt.receiver) {
+            nav::check(opt.receiver->config);
+            settings.realtime_only = true;
+            t_truth.emplace(n.pp(), dds::truth_topic_name);
+            w_truth.emplace(n.pp(), *t_truth, dds::qos::state_stream_nonblocking());
+            out.state = &*w_truth;
+            nmea = std::make_unique<nmea_out::output>(opt.receiver->url);
+            // Readers that connect between runs are taken in here (send() does it during runs).
+            n.on_timer([this](clock::time_point) { nmea->poll(); },
+                [] { return clock::now() + std::chrono::milliseconds(200); });
+        }
 
         presence.add(ep::state_writer, w_state);
         presence.add(ep::command_reader, r_command);
@@ -141,7 +164,46 @@ struct plant_node::impl {
         return *vessels.back();
     }
 
-    void flush() { out.flush(acts); }
+    const dynamics::ship_params& ship_of(const std::string& id) const
+    {
+        const auto own = opt.ships.find(id);
+        return own != opt.ships.end() ? own->second : opt.ship;
+    }
+
+    // Every state about to go out, as the receiver on that boat would report it. A vessel's
+    // receiver starts afresh with each run, its UTC epoch the wall clock at the run's step 0.
+    void feed_receiver()
+    {
+        for (const auto& a : acts.list()) {
+            const auto* s = std::get_if<protocol::state_sample>(&a);
+            if (s == nullptr) {
+                continue;
+            }
+            auto& r = receivers[s->vessel];
+            if (!r.rx || r.run_id != s->run_id) {
+                auto cfg = opt.receiver->config;
+                cfg.epoch = nav::wall_clock::now()
+                    - std::chrono::duration_cast<nav::wall_clock::duration>(
+                        std::chrono::duration<double>(s->t_s));
+                cfg.antenna_x_m = ship_of(s->vessel).antenna.x_m;
+                cfg.antenna_y_m = ship_of(s->vessel).antenna.y_m;
+                r.rx = std::make_unique<nav::simulated_receiver>(cfg);
+                r.run_id = s->run_id;
+            }
+            for (const auto& line : r.rx->step(s->t_s, s->s)) {
+                nmea->send(line.line);
+                ++nmea_lines;
+            }
+        }
+    }
+
+    void flush()
+    {
+        if (nmea) {
+            feed_receiver();
+        }
+        out.flush(acts);
+    }
 
     void take_controls()
     {
@@ -289,6 +351,19 @@ struct plant_node::impl {
         spdlog::info("{}", summary());
     }
 
+    std::string receiver_summary()
+    {
+        if (!nmea) {
+            return {};
+        }
+        auto lock = n.lock();
+        const auto& st = nmea->stats();
+        return fmt::format("; simulated receiver on {}: {} lines, clients {} accepted, {} dropped "
+                           "as too slow, {} closed",
+            nmea->url(), nmea_lines, st.clients_accepted, st.clients_dropped_slow,
+            st.clients_closed);
+    }
+
     std::string summary()
     {
         const auto c = [&] {
@@ -296,16 +371,20 @@ struct plant_node::impl {
             return counters;
         }();
         return fmt::format(
-            "plant summary: runs {} started ({} ended by commander, {} timeout, {} aborted, {} "
-            "fault, {} stopped, {} invalid); steps {}; states out {} ({} re-sent); commands in {} "
-            "(ignored {}, non-finite {}); waves in {} (ignored {}, non-finite {}); clamped "
-            "rudder {} rpm {}; stale steps {}; holds {} ({:.1f} s); lockstep wait {:.3f} s total, "
-            "{:.4f} s max; deferred writes {}",
-            c.runs_started, c.runs_ended_by_commander, c.runs_timeout, c.runs_aborted, c.runs_fault,
-            c.runs_stopped, c.controls_rejected, c.steps, c.states_out, c.states_resent,
-            c.commands_in, c.commands_ignored, c.commands_nonfinite, c.waves_in, c.waves_ignored,
-            c.waves_nonfinite, c.rudder_clamped, c.rpm_clamped, c.stale_commands, c.holds, c.held_s,
-            c.wait_s, c.max_wait_s, n.deferred_writes());
+                   "plant summary: runs {} started ({} ended by commander, {} timeout, {} aborted, "
+                   "{} "
+                   "fault, {} stopped, {} invalid); steps {}; states out {} ({} re-sent); commands "
+                   "in {} "
+                   "(ignored {}, non-finite {}); waves in {} (ignored {}, non-finite {}); clamped "
+                   "rudder {} rpm {}; stale steps {}; holds {} ({:.1f} s); lockstep wait {:.3f} s "
+                   "total, "
+                   "{:.4f} s max; deferred writes {}",
+                   c.runs_started, c.runs_ended_by_commander, c.runs_timeout, c.runs_aborted,
+                   c.runs_fault, c.runs_stopped, c.controls_rejected, c.steps, c.states_out,
+                   c.states_resent, c.commands_in, c.commands_ignored, c.commands_nonfinite,
+                   c.waves_in, c.waves_ignored, c.waves_nonfinite, c.rudder_clamped, c.rpm_clamped,
+                   c.stale_commands, c.holds, c.held_s, c.wait_s, c.max_wait_s, n.deferred_writes())
+            + receiver_summary();
     }
 };
 

@@ -361,6 +361,41 @@ TEST_F(plant_fixture, real_time_steps_on_the_clock_and_drops_a_stale_command_to_
     EXPECT_EQ(counters.stale_commands, stale_before + 1);
 }
 
+TEST_F(plant_fixture, real_time_states_carry_their_measurement_time_and_lockstep_ones_none)
+{
+    w.link_all();
+    std::int64_t utc_ns = 1'700'000'000'000'000'000;
+    settings.utc_now_ns = [&] { return utc_ns; };
+    auto plant = make();
+    plant.on_control(start_of(1, 0.0, hp::step_mode::realtime), clock.now, out);
+    EXPECT_EQ(last_state().measured_ns, utc_ns);
+    utc_ns += 100'000'000;
+    clock.advance(0.1);
+    plant.on_tick(clock.now, out);
+    EXPECT_EQ(last_state().step, 1);
+    EXPECT_EQ(last_state().measured_ns, utc_ns);
+    auto lockstep = make();
+    out.clear();
+    lockstep.on_control(start_of(2), clock.now, out);
+    ASSERT_FALSE(states().empty());
+    EXPECT_EQ(last_state().measured_ns, 0) << "a lockstep step has no wall time";
+}
+
+TEST_F(plant_fixture, a_plant_behind_a_simulated_receiver_refuses_lockstep_runs)
+{
+    w.link_all();
+    settings.realtime_only = true;
+    auto plant = make();
+    plant.on_control(start_of(1), clock.now, out);
+    ASSERT_TRUE(terminal());
+    EXPECT_EQ(terminal()->kind, hp::event_kind::fault);
+    EXPECT_NE(terminal()->reason.find("simulated receiver"), std::string::npos);
+    EXPECT_TRUE(states().empty());
+    out.clear();
+    plant.on_control(start_of(2, 0.0, hp::step_mode::realtime), clock.now, out);
+    EXPECT_EQ(states().size(), 1u);
+}
+
 TEST_F(plant_fixture, a_dead_reader_that_dds_has_not_timed_out_holds_the_run_until_it_is_gone)
 {
     w.link_all(); // no role is waited for: the logger is a reader like any other

@@ -45,6 +45,9 @@ struct plant_settings {
     // Real time: the UTC wall clock (ns since the Unix epoch) a step's state is stamped with as
     // its measurement time; unset: not stamped (measured_ns 0, never judged stale).
     std::function<std::int64_t()> utc_now_ns;
+    // The plant's states do not reach the commander directly (a simulated receiver and the
+    // navigation feed stand between them, on the wall clock): lockstep runs are refused (FAULT).
+    bool realtime_only = false;
 };
 
 // What a user of the plant cares about; shared by every vessel of a plant.

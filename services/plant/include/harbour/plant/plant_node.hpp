@@ -6,11 +6,13 @@
 
 #include "harbour/dds/dds.hpp"
 #include "harbour/dynamics/ship.hpp"
+#include "harbour/nav/simulated_receiver.hpp"
 #include "harbour/protocol/plant_run.hpp"
 
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,17 @@ namespace harbour::plant {
 // listener — on Cyclone's receive thread, as soon as the answer arrives (the fast path, as
 //            ddsperf's default mode); waitset — on the node's loop thread after a waitset wake.
 enum class dispatch { listener, waitset };
+
+// The plant as a GNSS receiver on the simulated boat (docs/navigation.md, "Simulated receiver"):
+// every step's state becomes the NMEA sentences the receiver would send, written to `url`
+// (tcp://[ADDR]:PORT, a server gpsd or harbour-nav connect to; udp://HOST:PORT), and the true
+// state goes to the truth topic instead of ShipState, so that the commander steers on what the
+// navigation feed makes of the sentences. Real-time runs only. The receiver's epoch (UTC at
+// simulation time 0) is the wall clock at each run's start; its antenna is the ship file's.
+struct receiver_options {
+    std::string url;
+    nav::receiver_config config; // datum, rates, talkers, latency, noise, seed
+};
 
 struct plant_options {
     dds_domainid_t domain = 0;
@@ -32,6 +45,7 @@ struct plant_options {
     std::uint32_t min_state_readers = 1;
     std::vector<protocol::role> wait_for;
     plant::dispatch dispatch = plant::dispatch::listener;
+    std::optional<receiver_options> receiver; // set: feed a simulated receiver (above)
 };
 
 using plant_counters = protocol::plant_counters;
