@@ -6,6 +6,8 @@ project(harbour VERSION 0.1.0 LANGUAGES C CXX
 option(HARBOUR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HARBOUR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HARBOUR_WERROR "Treat warnings as errors" OFF)
+# libFuzzer targets (fuzz/), clang only: scripts/fuzz.sh configures such a tree apart.
+option(HARBOUR_BUILD_FUZZ "Build the libFuzzer targets (clang, sanitized tree)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,6 +19,14 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HarbourHelpers)
+
+if(HARBOUR_BUILD_FUZZ)
+  # Every library a fuzz target links is instrumented for libFuzzer's coverage and checked by
+  # ASan and UBSan (a UBSan finding stops the run, as a crash does).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency is a Debian package (docs/dependencies.md).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -49,6 +59,9 @@ harbour_add_subdirectories(libs)
 harbour_add_subdirectories(services)
 if(HARBOUR_BUILD_TESTS)
   harbour_add_subdirectories(tests)
+endif()
+if(HARBOUR_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(HARBOUR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
