@@ -31,7 +31,7 @@ void need(bool ok, const std::string& what)
 void check_talker(const std::string& talker, const char* field)
 {
     try {
-        (void)nmea::format_hdt(talker, {0.0});
+        (void)nmea::out::format_hdt(talker, {0.0});
     } catch (const common::input_error& e) {
         throw common::input_error(std::string("simulated receiver: ") + field + ": " + e.what());
     }
@@ -113,31 +113,31 @@ void simulated_receiver::sample_position(double t_s, const dynamics::state& s)
     const double due = t_s + config_.latency_s;
     const auto& talker = config_.position_talker;
 
-    nmea::rmc rmc;
+    nmea::out::rmc rmc;
     rmc.utc = utc;
     rmc.lat_deg = lat;
     rmc.lon_deg = lon;
     rmc.sog_kn = speed / mps_per_knot;
     rmc.cog_deg = cog;
-    push(due, nmea::format_rmc(talker, rmc));
+    push(due, nmea::out::format_rmc(talker, rmc));
 
-    nmea::gga gga;
+    nmea::out::gga gga;
     gga.utc = utc;
     gga.lat_deg = lat;
     gga.lon_deg = lon;
     gga.quality = config_.fix_quality;
     gga.satellites = config_.satellites;
     gga.hdop = config_.hdop;
-    // Zero geoid separation: the altitude is the datum's ellipsoidal height plus the antenna's,
-    // and a reader adding the two gets that height back.
+    // No geoid separation (an empty field, read as zero): the altitude is the datum's
+    // ellipsoidal height plus the antenna's. Writing "0.000,M" too would make the sentence
+    // longer than the standard's 82 characters, which strict readers (harbour's) refuse.
     gga.altitude_m = config_.origin.alt_m + config_.antenna_height_m;
-    gga.geoid_separation_m = 0.0;
-    push(due, nmea::format_gga(talker, gga));
+    push(due, nmea::out::format_gga(talker, gga));
 
-    nmea::vtg vtg;
+    nmea::out::vtg vtg;
     vtg.cog_deg = cog;
     vtg.sog_kn = rmc.sog_kn;
-    push(due, nmea::format_vtg(talker, vtg));
+    push(due, nmea::out::format_vtg(talker, vtg));
 }
 
 void simulated_receiver::sample_heading(double t_s, const dynamics::state& s)
@@ -147,10 +147,10 @@ void simulated_receiver::sample_heading(double t_s, const dynamics::state& s)
     const double rot_deg_min = s.r * deg_per_rad * 60.0 + n.rot_deg_min * unit_normal_(rng_);
     const double due = t_s + config_.latency_s;
     if (config_.heading_output) {
-        push(due, nmea::format_hdt(config_.heading_talker, {heading_deg}));
+        push(due, nmea::out::format_hdt(config_.heading_talker, {heading_deg}));
     }
     if (config_.rot_output) {
-        push(due, nmea::format_rot(config_.rot_talker, {rot_deg_min, true}));
+        push(due, nmea::out::format_rot(config_.rot_talker, {rot_deg_min, true}));
     }
 }
 

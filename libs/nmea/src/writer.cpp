@@ -78,7 +78,7 @@ struct utc_fields {
     std::string ddmmyy;
 };
 
-utc_fields utc(utc_time t)
+utc_fields utc(out::utc_time t)
 {
     using centiseconds = std::chrono::duration<std::int64_t, std::centi>;
     const auto cs = std::chrono::round<centiseconds>(t);
@@ -160,6 +160,8 @@ std::string frame(std::string_view body)
     return s;
 }
 
+namespace out {
+
 std::string format_rmc(std::string_view talker, const rmc& s)
 {
     const auto t = utc(s.utc);
@@ -225,5 +227,7 @@ std::string format_rot(std::string_view talker, const rot& s)
     b += s.valid ? ",A" : ",V";
     return frame(b);
 }
+
+} // namespace out
 
 } // namespace harbour::nmea

@@ -4,6 +4,7 @@
 
 #include "harbour/common/error.hpp"
 #include "harbour/nav/simulated_receiver.hpp"
+#include "harbour/nmea/reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -309,4 +310,39 @@ TEST(SimulatedReceiver, RejectsBadConfigAndState)
     EXPECT_THROW(rx.step(0.0, state{0, 0, nan, 0, 0, 0}), domain_error);
     EXPECT_NO_THROW(rx.step(1.0, state{}));
     EXPECT_THROW(rx.step(0.5, state{}), domain_error);
+}
+
+// What the receiver sends, harbour's own strict reader takes: every sentence within NMEA's
+// length, its checksum right, its fields in range, at far-from-zero coordinates (three-digit
+// west longitude, southern latitude) with a deep altitude and every sentence type on.
+TEST(SimulatedReceiver, EverySentencePassesTheStrictReader)
+{
+    auto c = base();
+    c.origin = {-37.8123456, -122.4567891, 1234.5};
+    c.antenna_height_m = 3.25;
+    c.noise = {0.5, 0.3, 0.05, 2.0};
+    nav::simulated_receiver rx(c);
+    std::map<std::string, int> types;
+    harbour::dynamics::state s;
+    for (int k = 0; k <= 50; ++k) {
+        s.x = 812.345678 + 0.3 * k;
+        s.y = -947.654321;
+        s.psi = 3.1 + 0.01 * k;
+        s.u = 4.2;
+        s.v = -0.3;
+        s.r = 0.05;
+        for (const auto& l : rx.step(0.1 * k, s)) {
+            const std::string text = l.line.substr(0, l.line.size() - 2); // without CR LF
+            const auto parsed = harbour::nmea::parse_sentence(text);
+            const auto* ok = std::get_if<harbour::nmea::sentence>(&parsed);
+            ASSERT_NE(ok, nullptr)
+                << text << " ("
+                << harbour::nmea::to_string(std::get<harbour::nmea::rejection>(parsed).reason)
+                << ")";
+            ++types[ok->type];
+        }
+    }
+    for (const char* t : {"RMC", "GGA", "VTG", "HDT", "ROT"}) {
+        EXPECT_GE(types[t], 40) << t;
+    }
 }

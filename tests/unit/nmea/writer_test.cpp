@@ -62,7 +62,7 @@ double ddmm(const std::string& v, const std::string& hemi, int degree_digits)
 }
 
 // 2024-06-01 12:34:56.78 UTC
-nmea::utc_time when()
+nmea::out::utc_time when()
 {
     return sys_days{year{2024} / June / 1} + hours{12} + minutes{34} + seconds{56}
     + milliseconds{780};
@@ -84,13 +84,13 @@ TEST(NmeaWriter, ChecksumIsXorOfTheBody)
 
 TEST(NmeaWriter, RmcFields)
 {
-    nmea::rmc r;
+    nmea::out::rmc r;
     r.utc = when();
     r.lat_deg = 59.5;
     r.lon_deg = -10.25;
     r.sog_kn = 5.8315;
     r.cog_deg = 84.4;
-    const auto line = nmea::format_rmc("GN", r);
+    const auto line = nmea::out::format_rmc("GN", r);
     const auto f = parse(line);
     ASSERT_EQ(f.size(), 13u) << line;
     EXPECT_EQ(f[0], "GNRMC");
@@ -107,14 +107,14 @@ TEST(NmeaWriter, RmcFields)
 
     r.valid = false;
     r.cog_deg.reset();
-    const auto g = parse(nmea::format_rmc("GP", r));
+    const auto g = parse(nmea::out::format_rmc("GP", r));
     EXPECT_EQ(g[2], "V");
     EXPECT_EQ(g[8], "");
 }
 
 TEST(NmeaWriter, GgaVtgHdtRotFields)
 {
-    nmea::gga g;
+    nmea::out::gga g;
     g.utc = when();
     g.lat_deg = -33.5;
     g.lon_deg = 151.125;
@@ -122,7 +122,7 @@ TEST(NmeaWriter, GgaVtgHdtRotFields)
     g.satellites = 7;
     g.hdop = 1.25;
     g.altitude_m = 12.3456;
-    auto f = parse(nmea::format_gga("GP", g));
+    auto f = parse(nmea::out::format_gga("GP", g));
     ASSERT_EQ(f.size(), 15u);
     EXPECT_EQ(f[0], "GPGGA");
     EXPECT_EQ(f[1], "123456.78");
@@ -134,10 +134,10 @@ TEST(NmeaWriter, GgaVtgHdtRotFields)
     EXPECT_NEAR(std::stod(f[9]), 12.3456, 1e-3);
     EXPECT_EQ(f[10], "M");
 
-    nmea::vtg v;
+    nmea::out::vtg v;
     v.cog_deg = -0.5; // wrapped into [0, 360)
     v.sog_kn = 10.0;
-    f = parse(nmea::format_vtg("GP", v));
+    f = parse(nmea::out::format_vtg("GP", v));
     ASSERT_EQ(f.size(), 10u);
     EXPECT_NEAR(std::stod(f[1]), 359.5, 1e-9);
     EXPECT_EQ(f[2], "T");
@@ -145,14 +145,14 @@ TEST(NmeaWriter, GgaVtgHdtRotFields)
     EXPECT_NEAR(std::stod(f[7]), 18.52, 1e-9);
     EXPECT_EQ(f[9], "A");
 
-    f = parse(nmea::format_hdt("HC", {359.9999}));
+    f = parse(nmea::out::format_hdt("HC", {359.9999}));
     EXPECT_EQ(f[0], "HCHDT");
     EXPECT_EQ(f[1], "0.000"); // never 360.000
     EXPECT_EQ(f[2], "T");
-    f = parse(nmea::format_hdt("HC", {720.0 + 12.3456}));
+    f = parse(nmea::out::format_hdt("HC", {720.0 + 12.3456}));
     EXPECT_NEAR(std::stod(f[1]), 12.3456, 5e-4);
 
-    f = parse(nmea::format_rot("HE", {-12.345, true}));
+    f = parse(nmea::out::format_rot("HE", {-12.345, true}));
     EXPECT_EQ(f[0], "HEROT");
     EXPECT_NEAR(std::stod(f[1]), -12.345, 0.005 + 1e-12);
     EXPECT_EQ(f[2], "A");
@@ -165,11 +165,11 @@ TEST(NmeaWriter, PositionRoundTripsBelowAMillimetre)
     constexpr double metres_per_deg = 1852.0 * 60.0; // on a meridian; along a parallel less
     double worst_m = 0.0;
     for (int i = 0; i < 20000; ++i) {
-        nmea::gga g;
+        nmea::out::gga g;
         g.utc = when();
         g.lat_deg = lat(rng);
         g.lon_deg = lon(rng);
-        const auto f = parse(nmea::format_gga("GP", g));
+        const auto f = parse(nmea::out::format_gga("GP", g));
         const double dlat = (ddmm(f[2], f[3], 2) - g.lat_deg) * metres_per_deg;
         const double dlon = (ddmm(f[4], f[5], 3) - g.lon_deg) * metres_per_deg;
         worst_m = std::max({worst_m, std::fabs(dlat), std::fabs(dlon)});
@@ -180,11 +180,11 @@ TEST(NmeaWriter, PositionRoundTripsBelowAMillimetre)
 
 TEST(NmeaWriter, MinutesRoundingCarriesIntoTheDegree)
 {
-    nmea::gga g;
+    nmea::out::gga g;
     g.utc = when();
     g.lat_deg = 10.0 - 1e-12; // 9°59.99999999…'
     g.lon_deg = -(20.0 - 1e-12);
-    const auto f = parse(nmea::format_gga("GP", g));
+    const auto f = parse(nmea::out::format_gga("GP", g));
     EXPECT_EQ(f[2], "1000.0000000");
     EXPECT_EQ(f[4], "02000.0000000");
     EXPECT_EQ(f[5], "W");
@@ -192,10 +192,10 @@ TEST(NmeaWriter, MinutesRoundingCarriesIntoTheDegree)
 
 TEST(NmeaWriter, TimeRoundingCarriesIntoTheDate)
 {
-    nmea::rmc r;
+    nmea::out::rmc r;
     r.utc = sys_days{year{2023} / December / 31} + hours{23} + minutes{59} + seconds{59}
         + milliseconds{996};
-    const auto f = parse(nmea::format_rmc("GP", r));
+    const auto f = parse(nmea::out::format_rmc("GP", r));
     EXPECT_EQ(f[1], "000000.00");
     EXPECT_EQ(f[9], "010124");
 }
@@ -203,33 +203,33 @@ TEST(NmeaWriter, TimeRoundingCarriesIntoTheDate)
 TEST(NmeaWriter, RejectsWhatItCannotWrite)
 {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    nmea::rmc r;
+    nmea::out::rmc r;
     r.utc = when();
-    EXPECT_THROW(nmea::format_rmc("G", r), harbour::common::input_error);
-    EXPECT_THROW(nmea::format_rmc("gp", r), harbour::common::input_error);
-    EXPECT_THROW(nmea::format_rmc("GP,", r), harbour::common::input_error);
+    EXPECT_THROW(nmea::out::format_rmc("G", r), harbour::common::input_error);
+    EXPECT_THROW(nmea::out::format_rmc("gp", r), harbour::common::input_error);
+    EXPECT_THROW(nmea::out::format_rmc("GP,", r), harbour::common::input_error);
     r.lat_deg = nan;
-    EXPECT_THROW(nmea::format_rmc("GP", r), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_rmc("GP", r), harbour::common::domain_error);
     r.lat_deg = 91.0;
-    EXPECT_THROW(nmea::format_rmc("GP", r), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_rmc("GP", r), harbour::common::domain_error);
     r.lat_deg = 0.0;
     r.lon_deg = -180.5;
-    EXPECT_THROW(nmea::format_rmc("GP", r), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_rmc("GP", r), harbour::common::domain_error);
     r.lon_deg = 0.0;
     r.sog_kn = -1.0;
-    EXPECT_THROW(nmea::format_rmc("GP", r), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_rmc("GP", r), harbour::common::domain_error);
     r.sog_kn = 1.0;
     r.cog_deg = std::numeric_limits<double>::infinity();
-    EXPECT_THROW(nmea::format_rmc("GP", r), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_rmc("GP", r), harbour::common::domain_error);
     r.cog_deg.reset();
     r.mode = 'x';
-    EXPECT_THROW(nmea::format_rmc("GP", r), harbour::common::domain_error);
-    EXPECT_THROW(nmea::format_hdt("HC", {nan}), harbour::common::domain_error);
-    EXPECT_THROW(nmea::format_rot("HC", {nan, true}), harbour::common::domain_error);
-    nmea::gga g;
+    EXPECT_THROW(nmea::out::format_rmc("GP", r), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_hdt("HC", {nan}), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_rot("HC", {nan, true}), harbour::common::domain_error);
+    nmea::out::gga g;
     g.quality = 10;
-    EXPECT_THROW(nmea::format_gga("GP", g), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_gga("GP", g), harbour::common::domain_error);
     g.quality = 1;
     g.satellites = 100;
-    EXPECT_THROW(nmea::format_gga("GP", g), harbour::common::domain_error);
+    EXPECT_THROW(nmea::out::format_gga("GP", g), harbour::common::domain_error);
 }

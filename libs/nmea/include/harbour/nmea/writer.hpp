@@ -17,9 +17,6 @@
 
 namespace harbour::nmea {
 
-using utc_clock = std::chrono::system_clock;
-using utc_time = utc_clock::time_point;
-
 // The checksum of a sentence body (the bytes between '$' and '*'): their XOR, as two
 // uppercase hex digits.
 std::string checksum(std::string_view body);
@@ -27,6 +24,13 @@ std::string checksum(std::string_view body);
 // "$" + body + "*" + checksum(body) + "\r\n". Throws common::input_error if the body holds a
 // '$', '*', CR or LF, or a byte outside printable ASCII (it would not be one sentence).
 std::string frame(std::string_view body);
+
+// What the writer formats. Its own namespace: the reader's decoded sentences (sentences.hpp)
+// use the same short names for what it reads, with every field optional.
+namespace out {
+
+using utc_clock = std::chrono::system_clock;
+using utc_time = utc_clock::time_point;
 
 // RMC: recommended minimum fix (time, status, position, SOG, COG, date, mode).
 struct rmc {
@@ -47,7 +51,10 @@ struct gga {
     int quality = 1; // 0 invalid, 1 GPS, 2 DGPS, 4 RTK fixed, 5 RTK float (0…9)
     int satellites = 12; // satellites in use (0…99)
     double hdop = 0.8; // horizontal dilution of precision (-, ≥ 0)
-    double altitude_m = 0.0; // antenna height above mean sea level (m)
+    // Antenna height above mean sea level (m), written to the millimetre; with the separation
+    // present too a GGA would pass the standard's 82 characters, so leave that empty unless the
+    // reader needs it.
+    double altitude_m = 0.0;
     std::optional<double> geoid_separation_m; // geoid above the ellipsoid (m); empty if absent
 };
 
@@ -75,5 +82,7 @@ std::string format_gga(std::string_view talker, const gga& s);
 std::string format_vtg(std::string_view talker, const vtg& s);
 std::string format_hdt(std::string_view talker, const hdt& s);
 std::string format_rot(std::string_view talker, const rot& s);
+
+} // namespace out
 
 } // namespace harbour::nmea
