@@ -15,7 +15,8 @@ std::string run_columns(int version)
     return std::string("run_id, vessel_id, condition, x0, y0, psi0, u0, v0, r0, goal_x, goal_y, "
                        "goal_psi, tolerance, commander, mode, seed, dt, substeps, wave_json, "
                        "warp, time_limit_s, outcome, time_s, steps, reason, origin, gaps, ")
-        + (version >= 2 ? "complete, complete_detail" : "NULL, NULL") + " FROM runs";
+        + (version >= 2 ? "complete, complete_detail, " : "NULL, NULL, ")
+        + (version >= 3 ? "source" : "NULL") + " FROM runs";
 }
 
 // runs.vessel_id as a key: NOT NULL from version 2 on; a hand-made version-1 file may hold NULL,
@@ -59,6 +60,7 @@ run_info read_run(const statement& q)
         r.complete = q.column_int(27) != 0;
     }
     r.complete_detail = q.column_opt_text(28);
+    r.source = q.column_opt_text(29);
     return r;
 }
 
@@ -132,7 +134,9 @@ std::optional<run_info> reader::run(std::int64_t run_id) const
 
 std::int64_t reader::max_run_id() const
 {
-    statement q(db_, "SELECT COALESCE(MAX(run_id), 0) FROM runs");
+    // Live runs' ids are not in the wire's range: whoever numbers new runs counts past the others.
+    statement q(db_, "SELECT COALESCE(MAX(run_id), 0) FROM runs WHERE run_id < ?");
+    q.bind(1, live_run_id_base);
     return q.step() ? q.column_int(0) : 0;
 }
 
@@ -168,9 +172,13 @@ std::vector<step_row> reader::steps(const std::string& vessel_id, std::int64_t r
         "SELECT s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r, "
         "c.step, c.t, c.rudder, c.rpm, c.source, "
         "w.step, w.t, w.x_n, w.y_n, w.n_nm, w.eta_surge_m, w.eta_sway_m, "
-        "w.eta_yaw_rad "
-        "FROM states s "
-        "LEFT JOIN commands c ON "
+        "w.eta_yaw_rad, "
+            + std::string(version_ >= 3 ? "s.valid, s.lat_deg, s.lon_deg, s.fix_quality, "
+                                          "s.measured_ns, s.h_accuracy_m, s.datum_lat_deg, "
+                                          "s.datum_lon_deg "
+                                        : "NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL ")
+            + "FROM states s "
+              "LEFT JOIN commands c ON "
             + same_vessel_c
             + "c.run_id = s.run_id AND c.step = s.step "
               "LEFT JOIN wave_forces w ON "
@@ -183,6 +191,18 @@ std::vector<step_row> reader::steps(const std::string& vessel_id, std::int64_t r
         row.state = state_row{run_id, q.column_int(0), q.column_double(1), q.column_double(2),
             q.column_double(3), q.column_double(4), q.column_double(5), q.column_double(6),
             q.column_double(7)};
+        if (!q.is_null(21)) {
+            state_nav nav;
+            nav.valid = q.column_int(21);
+            nav.lat_deg = q.column_opt_double(22);
+            nav.lon_deg = q.column_opt_double(23);
+            nav.fix_quality = q.column_opt_int(24);
+            nav.measured_ns = q.column_opt_int(25).value_or(0);
+            nav.h_accuracy_m = q.column_opt_double(26).value_or(0.0);
+            nav.datum_lat_deg = q.column_opt_double(27);
+            nav.datum_lon_deg = q.column_opt_double(28);
+            row.nav = std::move(nav);
+        }
         if (!q.is_null(8)) {
             row.command = command_row{run_id, q.column_int(8), q.column_double(9),
                 q.column_double(10), q.column_double(11), q.column_text(12)};
@@ -220,6 +240,18 @@ std::optional<std::int64_t> reader::last_state_step(std::int64_t run_id) const
 bool reader::has_waves(const std::string& vessel_id, std::int64_t run_id) const
 {
     statement q(db_, "SELECT EXISTS (SELECT 1 FROM wave_forces WHERE " + key_filter("") + ")");
+    q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
+    return q.step() && q.column_int(0) != 0;
+}
+
+bool reader::has_geo(const std::string& vessel_id, std::int64_t run_id) const
+{
+    if (version_ < 3) {
+        return false;
+    }
+    statement q(db_,
+        "SELECT EXISTS (SELECT 1 FROM states WHERE " + key_filter("")
+            + " AND lat_deg IS NOT NULL)");
     q.bind(1, std::string_view(vessel_id)).bind(2, run_id);
     return q.step() && q.column_int(0) != 0;
 }

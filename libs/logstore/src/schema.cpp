@@ -42,12 +42,10 @@ CREATE TABLE IF NOT EXISTS events (
 CREATE INDEX IF NOT EXISTS events_by_run ON events (run_id);
 )sql";
 
-namespace {
-
 // Version 2: every version-1 column keeps its name, type and meaning; runs are keyed by
 // (vessel_id, run_id), samples by (vessel_id, run_id, step), and runs gain the completeness
 // verdict. The run_id index serves the CLI's lookups by run id alone and max_run_id().
-constexpr const char* create_v2_sql = R"sql(
+const char* const schema_v2_sql = R"sql(
 CREATE TABLE IF NOT EXISTS runs (
     run_id INTEGER NOT NULL,
     vessel_id TEXT NOT NULL DEFAULT '',
@@ -83,6 +81,70 @@ CREATE TABLE IF NOT EXISTS events (
     origin TEXT, reason TEXT
 );
 CREATE INDEX IF NOT EXISTS events_by_run ON events (vessel_id, run_id);
+)sql";
+
+namespace {
+
+// Version 3: version 2 plus where a run's states came from (runs.source) and what a navigation
+// feed says about each state beyond its pose and velocity (states.valid … datum_lon_deg, NULL
+// for a state logged before version 3). Every version-2 column keeps its name, type, meaning and
+// position; the new columns come last, so a version-2 file altered in place and a file created
+// at version 3 have the same tables.
+constexpr const char* create_v3_sql = R"sql(
+CREATE TABLE IF NOT EXISTS runs (
+    run_id INTEGER NOT NULL,
+    vessel_id TEXT NOT NULL DEFAULT '',
+    condition TEXT,
+    x0 REAL, y0 REAL, psi0 REAL, u0 REAL, v0 REAL, r0 REAL,
+    goal_x REAL, goal_y REAL, goal_psi REAL, tolerance REAL,
+    commander TEXT, mode TEXT, seed INTEGER, dt REAL, substeps INTEGER, wave_json TEXT,
+    outcome TEXT NULL, time_s REAL NULL, steps INTEGER NULL, reason TEXT NULL,
+    gaps INTEGER DEFAULT 0,
+    warp REAL, time_limit_s REAL, origin TEXT NULL,
+    complete INTEGER NULL, complete_detail TEXT NULL,
+    source TEXT NULL,
+    PRIMARY KEY (vessel_id, run_id)
+);
+CREATE INDEX IF NOT EXISTS runs_by_run_id ON runs (run_id);
+CREATE TABLE IF NOT EXISTS states (
+    vessel_id TEXT NOT NULL, run_id INTEGER NOT NULL, step INTEGER NOT NULL, t REAL,
+    x REAL, y REAL, psi REAL, u REAL, v REAL, r REAL,
+    valid INTEGER NULL, lat_deg REAL NULL, lon_deg REAL NULL, fix_quality INTEGER NULL,
+    measured_ns INTEGER NULL, h_accuracy_m REAL NULL, datum_lat_deg REAL NULL,
+    datum_lon_deg REAL NULL,
+    PRIMARY KEY (vessel_id, run_id, step)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS commands (
+    vessel_id TEXT NOT NULL, run_id INTEGER NOT NULL, step INTEGER NOT NULL, t REAL,
+    rudder REAL, rpm REAL, source TEXT,
+    PRIMARY KEY (vessel_id, run_id, step)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS wave_forces (
+    vessel_id TEXT NOT NULL, run_id INTEGER NOT NULL, step INTEGER NOT NULL, t REAL,
+    x_n REAL, y_n REAL, n_nm REAL, eta_surge_m REAL, eta_sway_m REAL, eta_yaw_rad REAL,
+    PRIMARY KEY (vessel_id, run_id, step)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS events (
+    vessel_id TEXT NOT NULL, run_id INTEGER NOT NULL, kind TEXT NOT NULL, step INTEGER, t REAL,
+    x REAL, y REAL, psi REAL, u REAL, v REAL, r REAL,
+    origin TEXT, reason TEXT
+);
+CREATE INDEX IF NOT EXISTS events_by_run ON events (vessel_id, run_id);
+)sql";
+
+// Version 2 → 3, in the caller's transaction: columns added in place (no copy; ADD COLUMN of a
+// nullable column without a default only rewrites the schema). Migrated runs keep source NULL:
+// a version-2 writer never recorded it, and guessing "simulation" could be wrong.
+constexpr const char* migrate_v2_sql = R"sql(
+ALTER TABLE runs ADD COLUMN source TEXT NULL;
+ALTER TABLE states ADD COLUMN valid INTEGER NULL;
+ALTER TABLE states ADD COLUMN lat_deg REAL NULL;
+ALTER TABLE states ADD COLUMN lon_deg REAL NULL;
+ALTER TABLE states ADD COLUMN fix_quality INTEGER NULL;
+ALTER TABLE states ADD COLUMN measured_ns INTEGER NULL;
+ALTER TABLE states ADD COLUMN h_accuracy_m REAL NULL;
+ALTER TABLE states ADD COLUMN datum_lat_deg REAL NULL;
+ALTER TABLE states ADD COLUMN datum_lon_deg REAL NULL;
 )sql";
 
 // Version 1 → 2, run inside the caller's transaction. The old tables are renamed out of the way
@@ -166,18 +228,22 @@ void ensure_schema(database& db)
         if (version < schema_version && has_table(db, "runs")) {
             // Version 1 (user_version 0 with the tables is a version-1 file too: version 1 set
             // user_version in the transaction that created them, so that cannot happen, but a
-            // hand-made file may).
+            // hand-made file may), then 2 → 3.
             try {
-                db.exec(migrate_v1_sql);
-                db.exec(create_v2_sql);
-                db.exec(copy_v1_sql);
+                if (version < 2) {
+                    db.exec(migrate_v1_sql);
+                    db.exec(schema_v2_sql);
+                    db.exec(copy_v1_sql);
+                }
+                db.exec(migrate_v2_sql);
             } catch (const sqlite_error& e) {
-                // A file whose tables do not have the version-1 columns is not a harbour log.
-                throw bad_database(
-                    std::string("cannot migrate the log to schema version 2: ") + e.what());
+                // A file whose tables do not have the older version's columns is not a harbour
+                // log.
+                throw bad_database(std::string("cannot migrate the log to schema version ")
+                    + std::to_string(schema_version) + ": " + e.what());
             }
         } else {
-            db.exec(create_v2_sql);
+            db.exec(create_v3_sql);
         }
         db.exec("PRAGMA user_version = " + std::to_string(schema_version));
         db.exec("COMMIT");
@@ -202,7 +268,7 @@ int check_schema(const database& db)
     }
     const int version = user_version(db);
     refuse_newer(db, version);
-    return version < 2 ? 1 : 2;
+    return version < 2 ? 1 : version;
 }
 
 } // namespace harbour::logstore

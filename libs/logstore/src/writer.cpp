@@ -163,11 +163,32 @@ struct writer::run_track {
     };
     bool terminal_loaded = false;
     std::optional<terminal_event> terminal;
-    // From the run's row, on first use: its condition and the verdict stored (runs.complete).
+    // From the run's row, on first use: its condition, mode, source and the verdict stored
+    // (runs.complete). begin_run and add_state keep condition, mode and source up to date.
     bool row_loaded = false;
     std::string condition;
+    std::string mode;
+    std::string source; // "" while NULL
     std::optional<bool> stored;
 };
+
+std::string truth_vessel(const std::string& vessel_id)
+{
+    return vessel_id + truth_suffix;
+}
+
+bool is_truth_vessel(const std::string& vessel_id, std::string* main)
+{
+    constexpr std::string_view suffix = truth_suffix;
+    if (vessel_id.size() <= suffix.size()
+        || vessel_id.compare(vessel_id.size() - suffix.size(), suffix.size(), suffix) != 0) {
+        return false;
+    }
+    if (main != nullptr) {
+        *main = vessel_id.substr(0, vessel_id.size() - suffix.size());
+    }
+    return true;
+}
 
 bool is_terminal(const std::string& kind)
 {
@@ -193,8 +214,9 @@ writer::writer(const std::string& path, writer_options options)
           "UPDATE runs SET goal_x = ?, goal_y = ?, goal_psi = ?, tolerance = ? "
           "WHERE vessel_id = ? AND run_id = ?")
     , insert_state_(db_,
-          "INSERT OR IGNORE INTO states (vessel_id, run_id, step, t, x, y, psi, u, v, r) "
-          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+          "INSERT OR IGNORE INTO states (vessel_id, run_id, step, t, x, y, psi, u, v, r, valid, "
+          "lat_deg, lon_deg, fix_quality, measured_ns, h_accuracy_m, datum_lat_deg, "
+          "datum_lon_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
     , insert_command_(db_,
           "INSERT OR IGNORE INTO commands (vessel_id, run_id, step, t, rudder, rpm, source) "
           "VALUES (?, ?, ?, ?, ?, ?, ?)")
@@ -225,9 +247,25 @@ writer::writer(const std::string& path, writer_options options)
         "SELECT kind, step, origin FROM events WHERE vessel_id = ? AND run_id = ? AND kind IN "
         "('DOCKED', 'TIMEOUT', 'ABORTED', 'FAULT', 'STOPPED') "
         "ORDER BY kind = 'STOPPED', rowid LIMIT 1")
-    , find_row_(db_, "SELECT condition, complete FROM runs WHERE vessel_id = ? AND run_id = ?")
+    , find_row_(db_,
+          "SELECT condition, complete, mode, source FROM runs WHERE vessel_id = ? AND run_id = ?")
     , set_complete_(db_,
           "UPDATE runs SET complete = ?, complete_detail = ? WHERE vessel_id = ? AND run_id = ?")
+    , set_source_(db_, "UPDATE runs SET source = ? WHERE vessel_id = ? AND run_id = ?")
+    ,
+    // A truth run takes what its feed's run was asked to do and how it ended, once (the feed's
+    // run has the RunControl and the events; the truth run has none of its own).
+    copy_main_(db_,
+        "UPDATE runs SET (condition, x0, y0, psi0, u0, v0, r0, goal_x, goal_y, goal_psi, "
+        "tolerance, commander, mode, seed, dt, substeps, wave_json, warp, time_limit_s, outcome, "
+        "time_s, reason, origin) = (SELECT condition, x0, y0, psi0, u0, v0, r0, goal_x, goal_y, "
+        "goal_psi, tolerance, commander, mode, seed, dt, substeps, wave_json, warp, "
+        "time_limit_s, outcome, time_s, reason, origin FROM runs m WHERE m.vessel_id = ?1 AND "
+        "m.run_id = ?3) WHERE vessel_id = ?2 AND run_id = ?3 AND outcome IS NULL")
+    , has_run_(db_, "SELECT 1 FROM runs WHERE vessel_id = ? AND run_id = ?")
+    , last_state_(db_,
+          "SELECT step, t, x, y, psi, u, v, r FROM states WHERE vessel_id = ? AND run_id = ? "
+          "ORDER BY step DESC LIMIT 1")
 {
 }
 
@@ -300,6 +338,7 @@ void writer::begin_run(const run_info& run)
     // finish_run's rule depends on it (wave forces for a waves run); a later load_row reads the
     // same value back from the row.
     t.condition = run.condition;
+    t.mode = run.mode;
     if (run.goal_x && run.goal_y && run.goal_psi && run.tolerance) {
         update_goal_.bind(1, *run.goal_x)
             .bind(2, *run.goal_y)
@@ -376,7 +415,7 @@ void writer::insert_sample(
     after_add();
 }
 
-void writer::add_state(const state_row& s, const std::string& vessel_id)
+void writer::add_state(const state_row& s, const std::string& vessel_id, const state_nav* nav)
 {
     insert_state_.bind(1, std::string_view(vessel_id))
         .bind(2, s.run_id)
@@ -388,7 +427,129 @@ void writer::add_state(const state_row& s, const std::string& vessel_id)
         .bind(8, s.u)
         .bind(9, s.v)
         .bind(10, s.r);
-    insert_sample(insert_state_, {vessel_id, s.run_id}, stream_states, s.step, counters_.states);
+    if (nav != nullptr) {
+        insert_state_.bind(11, nav->valid)
+            .bind(12, nav->lat_deg)
+            .bind(13, nav->lon_deg)
+            .bind(14, nav->fix_quality)
+            .bind(15, nav->measured_ns)
+            .bind(16, nav->h_accuracy_m)
+            .bind(17, nav->datum_lat_deg)
+            .bind(18, nav->datum_lon_deg);
+    } else {
+        for (int i = 11; i <= 18; ++i) {
+            insert_state_.bind(i, nullptr);
+        }
+    }
+    const run_key key{vessel_id, s.run_id};
+    insert_sample(insert_state_, key, stream_states, s.step, counters_.states);
+    if (nav != nullptr && !nav->source.empty()) {
+        note_source(key, nav->source);
+    }
+}
+
+void writer::note_source(const run_key& key, const std::string& source)
+{
+    run_track& t = track_of(key);
+    load_row(key, t);
+    if (t.source == source || t.source == source_mixed) {
+        return; // the common case: one query per run, then none
+    }
+    begin_batch();
+    t.source = t.source.empty() ? source : std::string(source_mixed);
+    set_source_.bind(1, std::string_view(t.source))
+        .bind(2, std::string_view(key.vessel_id))
+        .bind(3, key.run_id);
+    set_source_.run();
+    dirty_runs_.insert(key);
+    after_add();
+}
+
+bool writer::has_run(const run_key& key)
+{
+    const auto it = runs_.find(key);
+    if (it != runs_.end() && it->second->row_known) {
+        return true;
+    }
+    has_run_.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
+    const bool found = has_run_.step();
+    has_run_.reset();
+    return found;
+}
+
+std::int64_t writer::begin_live_session(std::int64_t unix_seconds)
+{
+    // Above every id an earlier session used, even one started in the same second (a restart)
+    // or by a machine whose clock was behind: a live run is never appended to by a later session.
+    statement q(db_, "SELECT MAX(run_id) FROM runs WHERE run_id >= ?");
+    q.bind(1, live_run_id_base);
+    std::int64_t id = live_run_id_base + std::max<std::int64_t>(unix_seconds, 0);
+    if (q.step() && !q.is_null(0)) {
+        id = std::max(id, q.column_int(0) + 1);
+    }
+    live_run_id_ = id;
+    return id;
+}
+
+std::int64_t writer::add_live_state(state_row s, const std::string& vessel_id, const state_nav* nav)
+{
+    if (!live_run_id_) {
+        throw std::logic_error("logstore: add_live_state before begin_live_session");
+    }
+    const run_key key{vessel_id, *live_run_id_};
+    run_track& t = track_of(key);
+    if (!t.row_known && !has_run(key)) {
+        run_info r;
+        r.run_id = key.run_id;
+        r.vessel_id = vessel_id;
+        r.mode = mode_live;
+        // Nothing was asked of a live run: no step, no substeps, no time limit.
+        r.dt = 0;
+        r.substeps = 0;
+        r.warp = 0;
+        begin_run(r);
+    }
+    load_stream(key, t, stream_states);
+    // Numbered by arrival: the feed's own step counts nothing the log can check here.
+    s.run_id = key.run_id;
+    s.step = t.streams[stream_states]->end();
+    add_state(s, vessel_id, nav);
+    return s.step;
+}
+
+std::vector<run_key> writer::open_live_runs() const
+{
+    statement q(db_,
+        "SELECT vessel_id, run_id FROM runs WHERE run_id >= ? AND outcome IS NULL "
+        "ORDER BY run_id, vessel_id");
+    q.bind(1, live_run_id_base);
+    std::vector<run_key> out;
+    while (q.step()) {
+        out.push_back({q.column_text(0), q.column_int(1)});
+    }
+    return out;
+}
+
+void writer::end_live_run(const run_key& key, const std::string& origin, const std::string& reason)
+{
+    event_row e;
+    e.run_id = key.run_id;
+    e.kind = outcome_stopped;
+    last_state_.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
+    if (last_state_.step()) {
+        e.step = last_state_.column_int(0);
+        e.t = last_state_.column_double(1);
+        e.x = last_state_.column_double(2);
+        e.y = last_state_.column_double(3);
+        e.psi = last_state_.column_double(4);
+        e.u = last_state_.column_double(5);
+        e.v = last_state_.column_double(6);
+        e.r = last_state_.column_double(7);
+    }
+    last_state_.reset();
+    e.origin = origin;
+    e.reason = reason;
+    add_event(e, key.vessel_id);
 }
 
 void writer::add_command(const command_row& c, const std::string& vessel_id)
@@ -499,6 +660,8 @@ void writer::load_row(const run_key& key, run_track& t)
         if (!find_row_.is_null(1)) {
             t.stored = find_row_.column_int(1) != 0;
         }
+        t.mode = find_row_.column_text(2);
+        t.source = find_row_.column_text(3);
     }
     find_row_.reset();
     t.row_loaded = true;
@@ -534,29 +697,69 @@ std::optional<run_verdict> writer::finish_run(
     // A run this writer has not seen gets a tracking entry, never a row: an unknown run has no
     // terminal event, so nothing is stored for it.
     run_track& t = track_of(key);
-    load_terminal(key, t);
-    if (!t.terminal) {
+    std::string main_vessel;
+    const bool truth = is_truth_vessel(vessel_id, &main_vessel);
+    std::optional<run_track::terminal_event> terminal;
+    if (truth) {
+        // The truth run ends with its feed's run: that run's terminal event is its basis.
+        if (!has_run(key)) {
+            return std::nullopt;
+        }
+        const run_key main{main_vessel, run_id};
+        run_track& m = track_of(main);
+        load_terminal(main, m);
+        terminal = m.terminal;
+    } else {
+        load_terminal(key, t);
+        terminal = t.terminal;
+    }
+    if (!terminal) {
         return std::nullopt;
     }
     load_row(key, t);
     run_verdict v;
-    v.last_state_step = t.terminal->origin == "plant" ? t.terminal->step : t.terminal->step + 1;
+    struct need {
+        int stream;
+        std::int64_t last;
+    };
+    std::vector<need> needs;
+    const bool states_only = truth || t.mode == "realtime" || t.mode == mode_live;
+    if (!states_only) {
+        // Lockstep (and any run without a RunControl): every state answered, in order.
+        v.last_state_step = terminal->origin == "plant" ? terminal->step : terminal->step + 1;
+        const std::int64_t last = v.last_state_step;
+        needs = {{stream_states, last}, {stream_commands, last - 1}};
+        if (t.condition == "waves") {
+            needs.push_back({stream_waves, last - 1});
+        }
+    } else {
+        // Real time, live and truth: the states' own counter, contiguous from 0 to the last one
+        // logged; commanders answer only some states, so commands are not required. The terminal
+        // event's step counts these states only when both come from the same clock: not the
+        // plant's TIMEOUT of a run whose states a navigation feed numbers, not a commander's
+        // DOCKED at a feed's step for the truth (the plant's steps), never for a live run.
+        load_stream(key, t, stream_states);
+        const std::int64_t last_seen = t.streams[stream_states]->end() - 1;
+        bool same_clock = false;
+        if (truth) {
+            same_clock = terminal->origin == "plant";
+        } else if (t.mode == "realtime") {
+            same_clock
+                = terminal->origin != "plant" || t.source.empty() || t.source == source_simulation;
+        }
+        v.last_state_step = std::max(last_seen, same_clock ? terminal->step : -1);
+        needs = {{stream_states, v.last_state_step}};
+    }
     if (t.stored == true) {
         // Never 1 into 0: samples are never removed, so what was complete stays complete (a
         // STOPPED outcome replaced by a later DOCKED does not reopen the question).
         v.complete = true;
         return v;
     }
-    const std::int64_t last = v.last_state_step;
-    struct need {
-        int stream;
-        std::int64_t last;
-    };
-    std::vector<need> needs{{stream_states, last}, {stream_commands, last - 1}};
-    if (t.condition == "waves") {
-        needs.push_back({stream_waves, last - 1});
-    }
     std::string detail;
+    if (states_only && v.last_state_step < 0) {
+        detail = "states: none logged";
+    }
     for (const auto& n : needs) {
         if (n.last < 0) {
             continue;
@@ -575,15 +778,26 @@ std::optional<run_verdict> writer::finish_run(
         return std::nullopt;
     }
     v.detail = std::move(detail);
+    if (truth) {
+        begin_batch();
+        copy_main_.bind(1, std::string_view(main_vessel))
+            .bind(2, std::string_view(vessel_id))
+            .bind(3, run_id);
+        copy_main_.run();
+    }
     store_verdict(key, t, v);
     return v;
 }
 
 std::vector<std::pair<std::string, std::int64_t>> writer::undecided_runs() const
 {
+    // A truth run has no outcome of its own until it is decided: it waits once its feed's run
+    // has one.
     statement q(db_,
-        "SELECT vessel_id, run_id FROM runs WHERE outcome IS NOT NULL AND complete IS NULL "
-        "ORDER BY run_id, vessel_id");
+        "SELECT vessel_id, run_id FROM runs r WHERE complete IS NULL AND (outcome IS NOT NULL "
+        "OR (length(vessel_id) > 6 AND substr(vessel_id, -6) = '.truth' AND EXISTS (SELECT 1 "
+        "FROM runs m WHERE m.run_id = r.run_id AND m.vessel_id = substr(r.vessel_id, 1, "
+        "length(r.vessel_id) - 6) AND m.outcome IS NOT NULL))) ORDER BY run_id, vessel_id");
     std::vector<std::pair<std::string, std::int64_t>> out;
     while (q.step()) {
         out.emplace_back(q.column_text(0), q.column_int(1));

@@ -486,7 +486,7 @@ TEST_F(logstore_test, two_vessels_use_the_same_run_ids_without_clashing)
         EXPECT_EQ(w.finish_run("boat2", 1, false).value_or(ls::run_verdict{}).last_state_step, 10);
     }
     ls::reader r(db());
-    EXPECT_EQ(r.schema_version(), 2);
+    EXPECT_EQ(r.schema_version(), ls::schema_version);
     const auto runs = r.runs();
     ASSERT_EQ(runs.size(), 3u); // by run_id, then vessel
     EXPECT_EQ(runs[0].key(), (ls::run_key{"boat1", 1}));
@@ -661,10 +661,10 @@ TEST_F(logstore_test, the_writer_migrates_a_version_1_file)
         // Run ids are now free per vessel.
         write_docked_run(w, 1, 5, 0.0, "boat2");
     }
-    EXPECT_EQ(user_version(db()), 2);
+    EXPECT_EQ(user_version(db()), ls::schema_version);
     {
         const ls::reader r(db());
-        EXPECT_EQ(r.schema_version(), 2);
+        EXPECT_EQ(r.schema_version(), ls::schema_version);
         EXPECT_EQ(r.run("boat1", 1)->complete, std::optional<bool>(true));
         EXPECT_EQ(r.steps("boat2", 1).size(), 6u);
         EXPECT_EQ(r.integrity_check(), "ok");
@@ -689,10 +689,10 @@ TEST_F(logstore_test, a_migrated_file_keeps_every_version_1_row)
         ls::writer w(db());
     }
     {
-        ls::writer again(db()); // version 2 already: nothing to migrate
+        ls::writer again(db()); // the current version already: nothing to migrate
     }
     const ls::reader r(db());
-    EXPECT_EQ(r.schema_version(), 2);
+    EXPECT_EQ(r.schema_version(), ls::schema_version);
     {
         SCOPED_TRACE("migrated");
         expect_v1_content(r);
@@ -728,7 +728,7 @@ TEST_F(logstore_test, a_newer_schema_is_refused)
     }
     {
         ls::database d(db(), ls::open_mode::read_write_create);
-        d.exec("PRAGMA user_version = 3");
+        d.exec("PRAGMA user_version = " + std::to_string(ls::schema_version + 1));
     }
     EXPECT_THROW(ls::reader r(db()), ls::bad_database);
     EXPECT_THROW(ls::writer w(db()), ls::bad_database);

@@ -4,8 +4,9 @@
 // (WAL). Every method throws bad_database when the file turns out to be damaged (truncated,
 // corrupt), sqlite_error on other SQLite failures.
 //
-// Reads schema versions 1 (runs keyed by run_id; every run's `complete` is empty) and 2 (runs
-// keyed by vessel and run_id). A run is named by (vessel_id, run_id); the forms that take a run id
+// Reads schema versions 1 (runs keyed by run_id; every run's `complete` is empty), 2 (runs
+// keyed by vessel and run_id) and 3 (runs.source and the navigation fields of states; empty when
+// reading an older file). A run is named by (vessel_id, run_id); the forms that take a run id
 // alone find its vessel, and throw ambiguous_run when several vessels have a run of that id.
 
 #include "harbour/common/error.hpp"
@@ -42,7 +43,8 @@ public:
     std::vector<run_info> runs() const;
     std::optional<run_info> run(const std::string& vessel_id, std::int64_t run_id) const;
     std::optional<run_info> run(std::int64_t run_id) const;
-    // Largest run_id logged (over every vessel), 0 for an empty log.
+    // Largest run_id logged (over every vessel), 0 for an empty log. Live runs (ids from
+    // live_run_id_base on) do not count: new runs are numbered after the others.
     std::int64_t max_run_id() const;
     // The vessels that have a run of this id, sorted (empty: no such run).
     std::vector<std::string> vessels_of(std::int64_t run_id) const;
@@ -59,6 +61,8 @@ public:
     // True when the run logged at least one WaveForce.
     bool has_waves(const std::string& vessel_id, std::int64_t run_id) const;
     bool has_waves(std::int64_t run_id) const;
+    // True when a state of the run has a geographic fix (lat_deg, lon_deg: schema version 3 on).
+    bool has_geo(const std::string& vessel_id, std::int64_t run_id) const;
     std::vector<event_row> events(const std::string& vessel_id, std::int64_t run_id) const;
     std::vector<event_row> events(std::int64_t run_id) const;
 
@@ -78,7 +82,7 @@ public:
     // PRAGMA integrity_check: "ok", or SQLite's description of the damage.
     std::string integrity_check() const;
 
-    // The file's schema version (1 or 2).
+    // The file's schema version (1, 2 or 3).
     int schema_version() const { return version_; }
     const std::string& path() const { return db_.path(); }
 

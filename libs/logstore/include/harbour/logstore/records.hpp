@@ -20,6 +20,32 @@ inline constexpr const char* event_started = "STARTED";
 // True for DOCKED, TIMEOUT, ABORTED, FAULT and STOPPED (every kind but STARTED).
 bool is_terminal(const std::string& kind);
 
+// Where a run's states came from (runs.source): the ShipState source of its states, or "mixed"
+// when they disagree.
+inline constexpr const char* source_simulation = "simulation";
+inline constexpr const char* source_gnss = "gnss";
+inline constexpr const char* source_replay = "replay";
+inline constexpr const char* source_mixed = "mixed";
+
+// runs.mode of a live run (below); the others are "lockstep" and "realtime" from RunControl.
+inline constexpr const char* mode_live = "live";
+
+// Live runs: ShipStates with run_id 0 (a feed outside any run) are logged as one run per logger
+// session and vessel, whose id is at least live_run_id_base. Wire run ids are 32-bit unsigned, so
+// no run a RunControl names can ever have such an id.
+inline constexpr std::int64_t live_run_id_base = std::int64_t{1} << 32;
+inline bool is_live_run_id(std::int64_t run_id)
+{
+    return run_id >= live_run_id_base;
+}
+
+// The true state of a vessel whose ShipStates come from a navigation feed is logged as vessel
+// "<vessel>.truth", with the feed's run id (docs/logging.md, "Truth beside the feed").
+inline constexpr const char* truth_suffix = ".truth";
+std::string truth_vessel(const std::string& vessel_id);
+// True for "<vessel>.truth"; `main` (when given) receives "<vessel>".
+bool is_truth_vessel(const std::string& vessel_id, std::string* main = nullptr);
+
 // What identifies a run in a log: several vessels may use the same run ids.
 struct run_key {
     std::string vessel_id;
@@ -62,6 +88,9 @@ struct run_info {
     // decided (a run going on, a logger that never decided, a version-1 log).
     std::optional<bool> complete;
     std::optional<std::string> complete_detail; // what is missing when complete is false
+    // Where its states came from: "simulation" | "gnss" | "replay" | "mixed"; empty while it has
+    // no state, or for a run logged before schema version 3.
+    std::optional<std::string> source;
 
     run_key key() const { return {vessel_id, run_id}; }
 };
@@ -76,6 +105,22 @@ struct state_row {
     double u = 0, v = 0; // surge, sway (m/s)
     double r = 0; // yaw rate (rad/s)
 };
+
+// What a ShipState carries beyond its pose and velocity (schema version 3): where it came from
+// and what a navigation feed says about it. lat/lon/fix_quality and the datum are empty unless
+// `valid` has the geo bit.
+struct state_nav {
+    std::string source; // "simulation" | "gnss" | "replay" (runs.source; not stored per state)
+    std::int64_t valid = 0; // STATE_VALID_* bits: 1 pose, 2 velocity, 4 geo
+    std::optional<double> lat_deg, lon_deg; // WGS-84 (deg)
+    std::optional<std::int64_t> fix_quality; // NMEA GGA fix quality (-)
+    std::int64_t measured_ns = 0; // UTC measurement time (ns since the Unix epoch); 0 none
+    double h_accuracy_m = 0; // 1-sigma horizontal position accuracy (m); 0 exact, < 0 unknown
+    std::optional<double> datum_lat_deg, datum_lon_deg; // WGS-84 origin of x, y (deg)
+};
+
+// The geo bit of state_nav::valid (the IDL's STATE_VALID_GEO).
+inline constexpr std::int64_t state_valid_geo = 4;
 
 // ShipCommand answering state k.
 struct command_row {
@@ -122,6 +167,7 @@ struct gap_report {
 // `wave` are empty when no such sample was logged (the last state of a run has no command).
 struct step_row {
     state_row state;
+    std::optional<state_nav> nav; // empty for a state logged before schema version 3
     std::optional<command_row> command;
     std::optional<wave_row> wave;
 };

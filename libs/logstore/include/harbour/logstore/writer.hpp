@@ -66,7 +66,10 @@ public:
     // Samples of the run (vessel_id, sample.run_id). Gaps and duplicates are per vessel, run and
     // stream: two vessels may use the same run ids. `vessel_id` defaults to "" for old callers,
     // which is then the vessel of the key like any other.
-    void add_state(const state_row& s, const std::string& vessel_id = {});
+    // `nav` (may be null: stored as NULL) is what the ShipState adds; its source sets
+    // runs.source.
+    void add_state(
+        const state_row& s, const std::string& vessel_id = {}, const state_nav* nav = nullptr);
     void add_command(const command_row& c, const std::string& vessel_id = {});
     void add_wave(const wave_row& w, const std::string& vessel_id = {});
     // Stores the event (an event of the same vessel, run, kind and step already logged is a
@@ -76,13 +79,19 @@ public:
     void add_event(const event_row& e, const std::string& vessel_id = {});
 
     // The verdict on (vessel, run) once its terminal event (the one that is the outcome) has been
-    // added:
+    // added. A lockstep run (any mode but "realtime" and "live"):
     //  - expected last state step L: the terminal event's step k if its origin is "plant", else
     //    k + 1 (a commander that ends a run at state k answers it, and the plant publishes state
     //    k+1 last);
     //  - complete when states 0..L are all logged, commands 0..L-1 are all logged, and for a run
     //    whose condition is "waves" wave_forces 0..L-1 are all logged (extra samples beyond are
     //    fine).
+    // A real-time, live or truth run: complete when states 0..L are all logged, L the last state
+    // logged, or k when that is larger and k counts the same states (real time: unless the
+    // plant ended a run whose states come from a navigation feed; truth: when the plant ended
+    // it; live: never). Commands and wave forces are not required. A truth run ("<v>.truth")
+    // takes the terminal event of run (v, run_id) and, when decided, that run's parameters and
+    // outcome.
     // Returns nullopt while the terminal event has not come, or while something is missing and
     // `force` is false (more may still arrive). With force = true it always decides (incomplete,
     // with detail, if anything is missing). When it decides, it stores runs.complete /
@@ -96,8 +105,27 @@ public:
         const std::string& vessel_id, std::int64_t run_id, bool force);
     // Runs with a terminal event whose verdict is not stored yet, as (vessel, run_id), ordered by
     // run_id then vessel: for the logger's bookkeeping (a restarted logger finds the runs an
-    // earlier one left undecided).
+    // earlier one left undecided). A truth run is listed once its feed's run has an outcome.
     std::vector<std::pair<std::string, std::int64_t>> undecided_runs() const;
+    // True when the log has a row for the run.
+    bool has_run(const run_key& key);
+
+    // Live runs (docs/logging.md, "Live runs"): ShipStates that belong to no run (run_id 0).
+    // begin_live_session picks the run id of this writer's live runs, live_run_id_base + the
+    // session's start (Unix time, s), or one more than the largest live id in the file when that
+    // is not above it, so no two sessions share a live run. Returns it.
+    std::int64_t begin_live_session(std::int64_t unix_seconds);
+    std::optional<std::int64_t> live_run_id() const { return live_run_id_; }
+    // Logs a state in the session's live run of the vessel (its row, mode "live", is created on
+    // first use): run_id and step are replaced, the step by the arrival number 0, 1, 2, … Returns
+    // that step. Throws std::logic_error before begin_live_session.
+    std::int64_t add_live_state(
+        state_row s, const std::string& vessel_id, const state_nav* nav = nullptr);
+    // Live runs without an outcome (this session's, or an earlier one's that was killed).
+    std::vector<run_key> open_live_runs() const;
+    // Ends a live run: a RunEvent STOPPED at its last state, from `origin`, with `reason`
+    // (add_event: sets the outcome, commits). finish_run then decides it.
+    void end_live_run(const run_key& key, const std::string& origin, const std::string& reason);
 
     // Commits when the batch interval has passed since the batch began. Call it from the
     // service's loop when idle, so that a quiet system still commits on time.
@@ -128,6 +156,8 @@ private:
     void load_terminal(const run_key& key, run_track& t);
     void load_row(const run_key& key, run_track& t);
     void store_verdict(const run_key& key, run_track& t, const run_verdict& v);
+    // Records where the run's states come from (runs.source; "mixed" when they disagree).
+    void note_source(const run_key& key, const std::string& source);
     // The shared part of add_state/add_command/add_wave, with `insert` already bound: batch,
     // run row, gap tracking (before the insert), insert, duplicate or `added` count.
     void insert_sample(
@@ -151,6 +181,10 @@ private:
     statement find_terminal_;
     statement find_row_;
     statement set_complete_;
+    statement set_source_;
+    statement copy_main_;
+    statement has_run_;
+    statement last_state_;
 
     bool in_batch_ = false;
     std::size_t pending_ = 0;
@@ -159,6 +193,7 @@ private:
     std::set<run_key> dirty_runs_; // runs with samples in the open batch
     std::vector<gap_report> new_gaps_;
     writer_counters counters_;
+    std::optional<std::int64_t> live_run_id_;
 };
 
 } // namespace harbour::logstore
