@@ -27,10 +27,14 @@ struct file_closer {
 
 // Writes the rows; returns how many states had no command of their own (zero-order hold used).
 std::size_t write_csv(
-    std::FILE* out, const std::vector<harbour::logstore::step_row>& steps, bool waves)
+    std::FILE* out, const std::vector<harbour::logstore::step_row>& steps, bool waves, bool geo)
 {
     std::fputs("t,x,y,psi_deg,u,v,r_deg_s,rudder_deg,rpm", out);
-    std::fputs(waves ? ",wave_x_n,wave_y_n,wave_n_nm\n" : "\n", out);
+    if (waves) {
+        std::fputs(",wave_x_n,wave_y_n,wave_n_nm", out);
+    }
+    // After every older column, so scripts that read those by position keep working.
+    std::fputs(geo ? ",valid,lat_deg,lon_deg,fix_quality,h_accuracy_m,measured_ns\n" : "\n", out);
     // Zero-order hold: what the plant holds when a step has no command (the last state of a
     // run) is the previous command; before any command, rudder 0 and rpm 0.
     double rudder = 0.0, rpm = 0.0;
@@ -54,6 +58,23 @@ std::size_t write_csv(
         if (waves) {
             std::fprintf(out, ",%.3f,%.3f,%.3f", wx, wy, wn);
         }
+        if (geo) {
+            // A state without a fix leaves its geo fields empty: there is nothing to hold.
+            const auto& n = row.nav;
+            std::fprintf(out, ",%lld", static_cast<long long>(n ? n->valid : 0));
+            if (n && n->lat_deg && n->lon_deg) {
+                std::fprintf(out, ",%.9f,%.9f,%lld", *n->lat_deg, *n->lon_deg,
+                    static_cast<long long>(n->fix_quality.value_or(0)));
+            } else {
+                std::fputs(",,,", out);
+            }
+            if (n) {
+                std::fprintf(
+                    out, ",%.3f,%lld", n->h_accuracy_m, static_cast<long long>(n->measured_ns));
+            } else {
+                std::fputs(",,", out);
+            }
+        }
         std::fputc('\n', out);
     }
     return held;
@@ -71,8 +92,10 @@ int run_export(int argc, char** argv)
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Columns: t (s), x, y (m, north/east), psi_deg, u, v (m/s), r_deg_s, "
         "rudder_deg, rpm (per motor); plus wave_x_n, wave_y_n (N), wave_n_nm "
-        "(N·m) for runs with waves. Row k is state k with command k; the last "
-        "state holds the previous command (zero-order hold).\n");
+        "(N·m) for runs with waves; plus valid, lat_deg, lon_deg (WGS-84), "
+        "fix_quality, h_accuracy_m (m), measured_ns (UTC) for runs with a "
+        "geographic fix (a navigation feed). Row k is state k with command k; "
+        "the last state holds the previous command (zero-order hold).\n");
     if (!parsed) {
         return harbour::common::exit_ok;
     }
@@ -123,6 +146,7 @@ int run_export(int argc, char** argv)
     }
     const auto steps = log.steps(run->vessel_id, run_id);
     const bool waves = log.has_waves(run->vessel_id, run_id);
+    const bool geo = log.has_geo(run->vessel_id, run_id);
 
     std::unique_ptr<std::FILE, file_closer> owned;
     std::FILE* out = stdout;
@@ -134,7 +158,7 @@ int run_export(int argc, char** argv)
         }
         out = owned.get();
     }
-    const std::size_t held = write_csv(out, steps, waves);
+    const std::size_t held = write_csv(out, steps, waves, geo);
     if (std::fflush(out) != 0 || std::ferror(out)) {
         throw std::runtime_error("writing " + csv_path + " failed: " + std::strerror(errno));
     }

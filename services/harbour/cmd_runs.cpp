@@ -52,6 +52,8 @@ nlohmann::ordered_json run_to_json(const harbour::logstore::run_info& r)
         = r.complete ? nlohmann::ordered_json(*r.complete) : nlohmann::ordered_json(nullptr);
     j["complete_detail"] = r.complete_detail ? nlohmann::ordered_json(*r.complete_detail)
                                              : nlohmann::ordered_json(nullptr);
+    // Where the run's states came from; null before any state, or in a log older than v3.
+    j["source"] = r.source ? nlohmann::ordered_json(*r.source) : nlohmann::ordered_json(nullptr);
     return j;
 }
 
@@ -67,16 +69,21 @@ std::string fixed_or_dash(const std::optional<double>& v)
 
 void print_table(const std::vector<harbour::logstore::run_info>& runs)
 {
-    std::printf("%6s  %-8s %-6s %8s %8s %9s  %-10s %-8s %8s %7s %5s %8s\n", "run", "vessel", "cond",
-        "x0_m", "y0_m", "psi0_deg", "commander", "outcome", "time_s", "steps", "gaps", "complete");
+    // source last: scripts that read the older columns by position keep working.
+    std::printf("%6s  %-8s %-6s %8s %8s %9s  %-10s %-8s %8s %7s %5s %8s  %-10s\n", "run", "vessel",
+        "cond", "x0_m", "y0_m", "psi0_deg", "commander", "outcome", "time_s", "steps", "gaps",
+        "complete", "source");
     for (const auto& r : runs) {
         const std::string steps = r.steps ? std::to_string(*r.steps) : "-";
         const char* complete = !r.complete ? "-" : *r.complete ? "yes" : "no";
-        std::printf("%6lld  %-8s %-6s %8.2f %8.2f %9.2f  %-10s %-8s %8s %7s %5lld %8s\n",
-            static_cast<long long>(r.run_id), r.vessel_id.c_str(), r.condition.c_str(), r.x0, r.y0,
-            r.psi0 * deg_per_rad, r.commander.c_str(), r.outcome.value_or("-").c_str(),
+        // A live run has no condition or commander of its own: its mode says what it is.
+        const std::string cond = r.condition.empty() ? r.mode.empty() ? "-" : r.mode : r.condition;
+        const std::string commander = r.commander.empty() ? "-" : r.commander;
+        std::printf("%6lld  %-8s %-6s %8.2f %8.2f %9.2f  %-10s %-8s %8s %7s %5lld %8s  %-10s\n",
+            static_cast<long long>(r.run_id), r.vessel_id.c_str(), cond.c_str(), r.x0, r.y0,
+            r.psi0 * deg_per_rad, commander.c_str(), r.outcome.value_or("-").c_str(),
             fixed_or_dash(r.time_s).c_str(), steps.c_str(), static_cast<long long>(r.gaps),
-            complete);
+            complete, r.source.value_or("-").c_str());
     }
 }
 
@@ -93,7 +100,10 @@ int run_runs(int argc, char** argv)
         "ABORTED | FAULT | STOPPED | null while running), time_s, "
         "steps, reason, origin, gaps, complete (true: every sample the run "
         "must have is logged, false: something is missing, null: not decided), "
-        "complete_detail (what is missing).\n");
+        "complete_detail (what is missing), source (simulation | gnss | "
+        "replay | mixed | null). Live runs (mode live) have run ids from "
+        "4294967296 on; a vessel's true state beside a navigation feed is "
+        "vessel <vessel>.truth (docs/logging.md).\n");
     if (!parsed) {
         return harbour::common::exit_ok;
     }

@@ -13,6 +13,7 @@
 
 #include <bit>
 #include <map>
+#include <set>
 
 namespace harbour::logger {
 
@@ -33,6 +34,44 @@ const char* command_source_name(harbour_msg_CommandSource s)
     }
     return "UNKNOWN";
 }
+
+const char* state_source_name(harbour_msg_StateSource s)
+{
+    switch (s) {
+    case harbour_msg_SOURCE_SIMULATION:
+        return logstore::source_simulation;
+    case harbour_msg_SOURCE_GNSS:
+        return logstore::source_gnss;
+    case harbour_msg_SOURCE_REPLAY:
+        return logstore::source_replay;
+    }
+    return "unknown";
+}
+
+logstore::state_row state_of(const harbour_msg_ShipState& s)
+{
+    return {s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r};
+}
+
+// What the state adds to its pose; the fix only when the state says it has one.
+logstore::state_nav nav_of(const harbour_msg_ShipState& s)
+{
+    logstore::state_nav n;
+    n.source = state_source_name(s.source);
+    n.valid = s.valid;
+    n.measured_ns = s.measured_ns;
+    n.h_accuracy_m = s.h_accuracy_m;
+    if ((s.valid & harbour_msg_STATE_VALID_GEO) != 0) {
+        n.lat_deg = s.lat_deg;
+        n.lon_deg = s.lon_deg;
+        n.fix_quality = s.fix_quality;
+        n.datum_lat_deg = s.datum_lat_deg;
+        n.datum_lon_deg = s.datum_lon_deg;
+    }
+    return n;
+}
+
+using run_id_key = std::pair<std::string, std::int64_t>;
 
 std::string wave_json(const harbour_msg_RunControl& c)
 {
@@ -67,18 +106,24 @@ struct logger_node::impl {
     dds::topic<harbour_msg_RunControl> t_control;
     dds::topic<harbour_msg_DockingGoal> t_goal;
     dds::topic<harbour_msg_RunEvent> t_event;
+    dds::topic<harbour_msg_ShipState> t_truth;
     dds::reader<harbour_msg_ShipState> r_state;
     dds::reader<harbour_msg_ShipCommand> r_command;
     dds::reader<harbour_msg_WaveForce> r_wave;
     dds::reader<harbour_msg_RunControl> r_control;
     dds::reader<harbour_msg_DockingGoal> r_goal;
     dds::reader<harbour_msg_RunEvent> r_event;
+    dds::reader<harbour_msg_ShipState> r_truth;
     dds::writer<harbour_msg_RunEvent> w_event;
-    dds::read_condition c_state, c_command, c_wave, c_control, c_goal, c_event;
+    dds::read_condition c_state, c_command, c_wave, c_control, c_goal, c_event, c_truth;
     node::presence_link presence;
     logger_counters counters;
     // Runs that ended and wait for their verdict: when their terminal event was logged.
-    std::map<std::pair<std::string, std::int64_t>, clock::time_point> undecided;
+    std::map<run_id_key, clock::time_point> undecided;
+    // Runs whose terminal event this session logged, and the truth runs it has seen: a truth
+    // run waits for its verdict once both are known, in whichever order they come.
+    std::set<run_id_key> ended;
+    std::set<run_id_key> truth_runs;
     clock::time_point next_drain{};
 
     explicit impl(logger_options o)
@@ -91,12 +136,14 @@ struct logger_node::impl {
         , t_control(n.pp())
         , t_goal(n.pp())
         , t_event(n.pp())
+        , t_truth(n.pp(), dds::truth_topic_name)
         , r_state(n.pp(), t_state, dds::qos::state_stream())
         , r_command(n.pp(), t_command, dds::qos::state_stream())
         , r_wave(n.pp(), t_wave, dds::qos::state_stream())
         , r_control(n.pp(), t_control, dds::qos::latched())
         , r_goal(n.pp(), t_goal, dds::qos::latched())
         , r_event(n.pp(), t_event, dds::qos::events())
+        , r_truth(n.pp(), t_truth, dds::qos::state_stream())
         , w_event(n.pp(), t_event, dds::qos::events())
         , c_state(r_state)
         , c_command(r_command)
@@ -104,6 +151,7 @@ struct logger_node::impl {
         , c_control(r_control)
         , c_goal(r_goal)
         , c_event(r_event)
+        , c_truth(r_truth)
         , presence(n, opt.name, protocol::role_bit(protocol::role::logger), opt.vessel)
     {
         presence.add(ep::state_reader, r_state);
@@ -112,16 +160,27 @@ struct logger_node::impl {
         presence.add(ep::event_reader, r_event);
         presence.add(ep::event_writer, w_event);
         for (const dds::read_condition* c :
-            {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event}) {
+            {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event, &c_truth}) {
             n.on_trigger(*c, [this] { on_data(); });
         }
         n.on_timer([this](clock::time_point now) { on_timer(now); },
             [this]() -> std::optional<clock::time_point> { return next_deadline(); });
         // A restarted logger decides the runs an earlier one left undecided.
         const auto now = clock::now();
+        // Live runs an earlier logger left open (it was killed) end here; they are decided with
+        // the rest.
+        for (const auto& key : writer.open_live_runs()) {
+            writer.end_live_run(
+                key, opt.name, "the logger that logged it ended without closing it");
+        }
         for (const auto& key : writer.undecided_runs()) {
             undecided.emplace(key, now);
         }
+        const auto unix_s = std::chrono::duration_cast<std::chrono::seconds>(
+            std::chrono::system_clock::now().time_since_epoch())
+                                .count();
+        const std::int64_t live_id = writer.begin_live_session(unix_s);
+        spdlog::debug("states of no run go to live run {}", live_id);
     }
 
     ~impl() { n.close(); }
@@ -188,16 +247,45 @@ struct logger_node::impl {
         });
     }
 
+    // A ShipState of the feed (truth = false) or of the truth topic, as vessel "<v>.truth".
+    void take_state(const harbour_msg_ShipState& s, bool truth)
+    {
+        const auto wire_vessel = dds::get_string(s.vessel_id);
+        if (!opt.vessel.empty() && wire_vessel != opt.vessel) {
+            ++counters.ignored;
+            return;
+        }
+        const std::string vessel
+            = truth ? logstore::truth_vessel(std::string(wire_vessel)) : std::string(wire_vessel);
+        const auto nav = nav_of(s);
+        if (s.run_id == 0) {
+            // A feed outside any run (harbour-nav with nobody driving runs): the session's live
+            // run.
+            ++counters.live;
+            writer.add_live_state(state_of(s), vessel, &nav);
+            return;
+        }
+        if (!accept(wire_vessel, s.run_id, s.step, truth ? "truth ShipState" : "ShipState")) {
+            return;
+        }
+        ++(truth ? counters.truth : counters.states);
+        writer.add_state(state_of(s), vessel, &nav);
+        if (truth) {
+            run_id_key key{vessel, s.run_id};
+            if (truth_runs.insert(key).second
+                && ended.count({std::string(wire_vessel), s.run_id}) != 0) {
+                undecided.emplace(std::move(key), clock::now());
+            }
+        }
+    }
+
     void take_samples()
     {
         r_state.take_each([this](const harbour_msg_ShipState& s, const dds_sample_info_t&) {
-            const auto vessel = dds::get_string(s.vessel_id);
-            if (!accept(vessel, s.run_id, s.step, "ShipState")) {
-                return;
-            }
-            ++counters.states;
-            writer.add_state(
-                {s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r}, std::string(vessel));
+            take_state(s, false);
+        });
+        r_truth.take_each([this](const harbour_msg_ShipState& s, const dds_sample_info_t&) {
+            take_state(s, true);
         });
         r_command.take_each([this](const harbour_msg_ShipCommand& c, const dds_sample_info_t&) {
             const auto vessel = dds::get_string(c.vessel_id);
@@ -238,7 +326,13 @@ struct logger_node::impl {
                 std::string(dds::get_string(e.reason))};
             writer.add_event(row, std::string(vessel));
             if (logstore::is_terminal(row.kind)) {
-                undecided.emplace(std::make_pair(std::string(vessel), std::int64_t{e.run_id}), now);
+                run_id_key key{std::string(vessel), std::int64_t{e.run_id}};
+                run_id_key truth{logstore::truth_vessel(key.first), key.second};
+                ended.insert(key);
+                undecided.emplace(std::move(key), now);
+                if (truth_runs.count(truth) != 0 || writer.has_run({truth.first, truth.second})) {
+                    undecided.emplace(std::move(truth), now);
+                }
                 spdlog::info("run {} of '{}' {} at step {} (t = {:.1f} s) by {}{}{}", e.run_id,
                     vessel, row.kind, e.step, e.t, row.origin, row.reason.empty() ? "" : ": ",
                     row.reason);
@@ -259,6 +353,14 @@ struct logger_node::impl {
     void publish_verdict(
         const std::string& vessel, std::int64_t run_id, const logstore::run_verdict& v)
     {
+        if (logstore::is_live_run_id(run_id) || logstore::is_truth_vessel(vessel)) {
+            // Nobody waits for these (no RunControl named them), and neither fits the wire: a
+            // live id is beyond 32 bits, "<vessel>.truth" may be beyond 31 characters.
+            ++(v.complete ? counters.complete : counters.incomplete);
+            spdlog::info("run {} of '{}' logged {}{}", run_id, vessel,
+                v.complete ? "complete" : "INCOMPLETE: ", v.detail);
+            return;
+        }
         protocol::run_event e;
         e.vessel = vessel;
         e.run_id = static_cast<std::uint32_t>(run_id);
@@ -312,7 +414,7 @@ struct logger_node::impl {
         if (opt.drain_interval.count() > 0) {
             next_drain = now + opt.drain_interval;
             for (const dds::read_condition* c :
-                {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event}) {
+                {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event, &c_truth}) {
                 n.pause(*c, next_drain);
             }
         }
@@ -343,11 +445,13 @@ struct logger_node::impl {
         auto lock = n.lock();
         const auto& c = counters;
         const auto& w = writer.counters();
-        return fmt::format("logged {} states, {} commands, {} wave forces, {} events, {} runs "
-                           "started; {} ignored, {} duplicates, {} gaps ({} missing steps); runs "
-                           "complete {}, incomplete {}; {} commits to {}",
-            c.states, c.commands, c.waves, c.events, c.controls, c.ignored, w.duplicates, c.gaps,
-            c.missing_steps, c.complete, c.incomplete, w.commits, writer.path());
+        return fmt::format("logged {} states, {} truth states, {} live states, {} commands, {} "
+                           "wave forces, {} events, {} runs started; {} ignored, {} duplicates, "
+                           "{} gaps ({} missing steps); runs complete {}, incomplete {}; {} "
+                           "commits to {}",
+            c.states, c.truth, c.live, c.commands, c.waves, c.events, c.controls, c.ignored,
+            w.duplicates, c.gaps, c.missing_steps, c.complete, c.incomplete, w.commits,
+            writer.path());
     }
 };
 
@@ -366,11 +470,16 @@ void logger_node::run()
     auto& m = *impl_;
     m.presence.start();
     m.n.run();
-    // Whatever arrived before the signal is still in the readers: take it, decide what can be
-    // decided from it, then commit.
+    // Whatever arrived before the signal is still in the readers: take it, end the live runs,
+    // decide what can be decided from it, then commit.
     {
         auto lock = m.n.lock();
         m.drain();
+        const auto now = clock::now();
+        for (const auto& key : m.writer.open_live_runs()) {
+            m.writer.end_live_run(key, m.opt.name, "logger stopped");
+            m.undecided.emplace(run_id_key{key.vessel_id, key.run_id}, now);
+        }
         m.decide(clock::now(), true);
         m.writer.flush();
         m.report_gaps();

@@ -956,4 +956,311 @@ TEST_F(logstore_test, the_dataset_can_leave_out_incomplete_runs)
     EXPECT_EQ(r.dataset({}, {}, false, true).size(), 20u);
 }
 
+// --- version 2 -> 3: source, navigation fields, live and truth runs ------------------------------
+
+// A version-2 file as a version-2 writer left it: run 1 of boat1 (calm, docked by the pilot at
+// state 2: states 0..3, commands 0..2), decided complete.
+void write_v2_log(const std::string& path)
+{
+    ls::database d(path, ls::open_mode::read_write_create);
+    d.exec(ls::schema_v2_sql);
+    d.exec("PRAGMA user_version = 2");
+    d.exec("INSERT INTO runs (run_id, vessel_id, condition, x0, y0, psi0, u0, v0, r0, goal_x, "
+           "goal_y, goal_psi, tolerance, commander, mode, seed, dt, substeps, wave_json, "
+           "outcome, time_s, steps, reason, gaps, warp, time_limit_s, origin, complete, "
+           "complete_detail) VALUES ('1', 'boat1', 'calm', 0, 0, 0.5, 0, 0, 0, 75, 35, 0.2618, "
+           "0.05, 'pilot', 'lockstep', 42, 0.1, 10, '', 'DOCKED', 0.2, 3, 'docked', 0, 1, 400, "
+           "'pilot', 1, NULL)");
+    for (int k = 0; k <= 3; ++k) {
+        const std::string ks = std::to_string(k);
+        d.exec("INSERT INTO states VALUES ('boat1', 1, " + ks + ", 0.1 * " + ks + ", " + ks
+            + ", 0, 0.5, 2, 0, 0)");
+        if (k <= 2) {
+            d.exec("INSERT INTO commands VALUES ('boat1', 1, " + ks + ", 0.1 * " + ks
+                + ", -0.1, 600, 'PILOT')");
+        }
+    }
+    d.exec("INSERT INTO events VALUES ('boat1', 1, 'STARTED', 0, 0, 0, 0, 0.5, 0, 0, 0, 'plant', "
+           "''), ('boat1', 1, 'DOCKED', 2, 0.2, 2, 0, 0.5, 2, 0, 0, 'pilot', 'docked')");
+}
+
+ls::state_nav gnss_nav(std::int64_t k)
+{
+    ls::state_nav n;
+    n.source = ls::source_gnss;
+    n.valid = 1 | 2 | ls::state_valid_geo;
+    n.lat_deg = 59.9 + 1e-6 * static_cast<double>(k);
+    n.lon_deg = 10.7;
+    n.fix_quality = 4;
+    n.measured_ns = 1'700'000'000'000'000'000 + k * 100'000'000;
+    n.h_accuracy_m = 0.02;
+    n.datum_lat_deg = 59.9;
+    n.datum_lon_deg = 10.7;
+    return n;
+}
+
+TEST_F(logstore_test, a_version_2_file_is_read_and_migrated_in_place)
+{
+    write_v2_log(db());
+    {
+        const ls::reader r(db());
+        EXPECT_EQ(r.schema_version(), 2);
+        ASSERT_EQ(r.runs().size(), 1u);
+        EXPECT_FALSE(r.runs()[0].source.has_value());
+        EXPECT_FALSE(r.steps(boat, 1).at(0).nav.has_value());
+        EXPECT_FALSE(r.has_geo(boat, 1));
+    }
+    EXPECT_EQ(user_version(db()), 2); // a reader never migrates
+    {
+        ls::writer w(db());
+        EXPECT_TRUE(w.undecided_runs().empty()); // the v2 verdict is kept
+        auto run = make_run(2, 0.0);
+        run.mode = "realtime";
+        w.begin_run(run);
+        for (std::int64_t k = 0; k <= 4; ++k) {
+            const auto nav = gnss_nav(k);
+            w.add_state(make_state(2, k), boat, &nav);
+        }
+    }
+    EXPECT_EQ(user_version(db()), 3);
+    const ls::reader r(db());
+    EXPECT_EQ(r.schema_version(), 3);
+    EXPECT_EQ(r.integrity_check(), "ok");
+    const auto r1 = r.run(boat, 1);
+    ASSERT_TRUE(r1);
+    EXPECT_EQ(r1->complete, std::optional<bool>(true));
+    EXPECT_EQ(r1->outcome.value_or(""), "DOCKED");
+    EXPECT_FALSE(r1->source.has_value()); // not recorded by version 2: not guessed
+    const auto old_steps = r.steps(boat, 1);
+    ASSERT_EQ(old_steps.size(), 4u);
+    EXPECT_DOUBLE_EQ(old_steps[3].state.x, 3.0);
+    EXPECT_TRUE(old_steps[2].command.has_value());
+    EXPECT_FALSE(old_steps[0].nav.has_value());
+    EXPECT_EQ(r.run(boat, 2)->source.value_or(""), "gnss");
+    const auto steps = r.steps(boat, 2);
+    ASSERT_EQ(steps.size(), 5u);
+    ASSERT_TRUE(steps[3].nav.has_value());
+    EXPECT_EQ(steps[3].nav->valid, 7);
+    EXPECT_DOUBLE_EQ(steps[3].nav->lat_deg.value_or(0), 59.9 + 3e-6);
+    EXPECT_EQ(steps[3].nav->fix_quality.value_or(0), 4);
+    EXPECT_EQ(steps[3].nav->measured_ns, 1'700'000'000'300'000'000);
+    EXPECT_DOUBLE_EQ(steps[3].nav->h_accuracy_m, 0.02);
+    EXPECT_DOUBLE_EQ(steps[3].nav->datum_lon_deg.value_or(0), 10.7);
+    EXPECT_TRUE(r.has_geo(boat, 2));
+    EXPECT_FALSE(r.has_geo(boat, 1));
+}
+
+TEST_F(logstore_test, a_version_1_file_migrates_through_2_to_3)
+{
+    write_v1_log(db());
+    {
+        ls::writer w(db());
+    }
+    EXPECT_EQ(user_version(db()), 3);
+    const ls::reader r(db());
+    expect_v1_content(r);
+    // The altered tables are the ones a new file gets: same columns, same order.
+    ls::database fresh(db("fresh.db"), ls::open_mode::read_write_create);
+    ls::ensure_schema(fresh);
+    ls::database migrated(db(), ls::open_mode::read_only);
+    for (const char* table : {"runs", "states", "commands", "wave_forces", "events"}) {
+        auto columns = [&](const ls::database& d) {
+            ls::statement q(d,
+                std::string("SELECT name, type FROM pragma_table_info('") + table
+                    + "') ORDER BY cid");
+            std::string out;
+            while (q.step()) {
+                out += q.column_text(0) + " " + q.column_text(1) + ",";
+            }
+            return out;
+        };
+        EXPECT_EQ(columns(migrated), columns(fresh)) << table;
+    }
+}
+
+TEST_F(logstore_test, the_source_of_a_run_is_recorded_and_mixed_when_it_changes)
+{
+    {
+        ls::writer w(db());
+        ls::state_nav sim;
+        sim.source = ls::source_simulation;
+        sim.valid = 3;
+        write_docked_run(w, 1, 3);
+        w.add_state(make_state(2, 0), boat, &sim);
+        w.add_state(make_state(2, 1), boat, &sim);
+        const auto replay = [] {
+            ls::state_nav n;
+            n.source = ls::source_replay;
+            return n;
+        }();
+        w.add_state(make_state(3, 0), boat, &sim);
+        w.add_state(make_state(3, 1), boat, &replay);
+        w.add_state(make_state(3, 2), boat, &sim);
+    }
+    const ls::reader r(db());
+    EXPECT_FALSE(r.run(boat, 1)->source.has_value()); // states without their source
+    EXPECT_EQ(r.run(boat, 2)->source.value_or(""), "simulation");
+    EXPECT_EQ(r.run(boat, 3)->source.value_or(""), "mixed");
+    EXPECT_FALSE(r.has_geo(boat, 2)); // no geo bit: no fix stored
+    EXPECT_EQ(r.steps(boat, 2).at(1).nav->valid, 3);
+}
+
+TEST_F(logstore_test, live_runs_number_states_by_arrival_above_every_wire_run_id)
+{
+    const std::int64_t start_s = 1'700'000'000;
+    std::int64_t first = 0;
+    {
+        ls::writer w(db());
+        write_docked_run(w, 5, 3);
+        EXPECT_THROW(w.add_live_state(make_state(0, 0), boat), std::logic_error);
+        first = w.begin_live_session(start_s);
+        EXPECT_EQ(first, ls::live_run_id_base + start_s);
+        EXPECT_TRUE(ls::is_live_run_id(first));
+        for (std::int64_t k : {40, 41, 41, 7}) { // the feed's own steps: repeated, backwards
+            auto s = make_state(0, k);
+            const auto nav = gnss_nav(k);
+            w.add_live_state(s, boat, &nav);
+        }
+        w.add_live_state(make_state(0, 3), "boat2");
+        EXPECT_EQ(w.open_live_runs(), (std::vector<ls::run_key>{{boat, first}, {"boat2", first}}));
+        w.end_live_run({boat, first}, "logger", "logger stopped");
+        const auto v = w.finish_run(boat, first, false);
+        ASSERT_TRUE(v);
+        EXPECT_TRUE(v->complete) << v->detail;
+        EXPECT_EQ(v->last_state_step, 3);
+        EXPECT_EQ(w.open_live_runs(), (std::vector<ls::run_key>{{"boat2", first}}));
+    }
+    {
+        // A second session in the same second (a restart) gets a run of its own.
+        ls::writer w(db());
+        EXPECT_EQ(w.begin_live_session(start_s), first + 1);
+        EXPECT_EQ(w.begin_live_session(start_s - 100), first + 1); // clock behind
+    }
+    const ls::reader r(db());
+    EXPECT_EQ(r.max_run_id(), 5); // new runs are numbered after the real ones
+    const auto live = r.run(boat, first);
+    ASSERT_TRUE(live);
+    EXPECT_EQ(live->mode, "live");
+    EXPECT_EQ(live->source.value_or(""), "gnss");
+    EXPECT_EQ(live->outcome.value_or(""), "STOPPED");
+    EXPECT_EQ(live->reason.value_or(""), "logger stopped");
+    EXPECT_EQ(live->origin.value_or(""), "logger");
+    EXPECT_EQ(live->steps.value_or(-1), 3);
+    EXPECT_EQ(live->gaps, 0);
+    EXPECT_EQ(live->complete, std::optional<bool>(true));
+    const auto steps = r.steps(boat, first);
+    ASSERT_EQ(steps.size(), 4u); // every sample, duplicates of the feed's step included
+    EXPECT_DOUBLE_EQ(steps[3].state.t, 0.7); // arrival order, the feed's own time
+    EXPECT_DOUBLE_EQ(steps[1].nav->lat_deg.value_or(0), 59.9 + 41e-6);
+    EXPECT_FALSE(r.run("boat2", first)->outcome.has_value()); // never ended: still open
+    EXPECT_TRUE(r.dataset().size() == 3u); // the docked run's commands; live runs have none
+}
+
+TEST_F(logstore_test, a_truth_run_is_decided_on_its_feeds_terminal_event)
+{
+    const std::string truth = ls::truth_vessel(boat);
+    EXPECT_EQ(truth, "boat1.truth");
+    std::string main;
+    EXPECT_TRUE(ls::is_truth_vessel(truth, &main));
+    EXPECT_EQ(main, boat);
+    EXPECT_FALSE(ls::is_truth_vessel(".truth"));
+    {
+        ls::writer w(db());
+        auto run = make_run(3, 0.25);
+        run.mode = "realtime";
+        w.begin_run(run);
+        for (std::int64_t k = 0; k <= 20; ++k) { // the feed's counter
+            const auto nav = gnss_nav(k);
+            w.add_state(make_state(3, k), boat, &nav);
+        }
+        ls::state_nav sim;
+        sim.source = ls::source_simulation;
+        for (std::int64_t k = 0; k <= 50; ++k) { // the plant's counter, k = 30 lost
+            if (k != 30) {
+                w.add_state(make_state(3, k), truth, &sim);
+            }
+        }
+        EXPECT_FALSE(w.finish_run(truth, 3, true)); // its feed's run has not ended
+        EXPECT_TRUE(w.undecided_runs().empty());
+        end_run(w, boat, 3, ls::outcome_timeout, 50, "plant"); // the plant's step 50
+        EXPECT_EQ(w.undecided_runs(), (run_list{{boat, 3}, {truth, 3}}));
+        const auto feed = w.finish_run(boat, 3, false);
+        ASSERT_TRUE(feed); // states 0..20 of the feed; the plant's 50 is not the feed's
+        EXPECT_TRUE(feed->complete) << feed->detail;
+        EXPECT_EQ(feed->last_state_step, 20);
+        EXPECT_FALSE(w.finish_run(truth, 3, false)); // a hole: wait for it
+        const auto t = w.finish_run(truth, 3, true);
+        ASSERT_TRUE(t);
+        EXPECT_FALSE(t->complete);
+        EXPECT_EQ(t->detail, "states 30 missing (of 0..50)");
+        EXPECT_TRUE(w.undecided_runs().empty());
+    }
+    const ls::reader r(db());
+    const auto t = r.run(truth, 3);
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->outcome.value_or(""), "TIMEOUT"); // the run's, copied
+    EXPECT_EQ(t->mode, "realtime");
+    EXPECT_DOUBLE_EQ(t->psi0, 0.25);
+    EXPECT_EQ(t->source.value_or(""), "simulation");
+    EXPECT_EQ(t->complete, std::optional<bool>(false));
+    EXPECT_TRUE(r.events(truth, 3).empty());
+    EXPECT_EQ(r.run(boat, 3)->source.value_or(""), "gnss");
+    EXPECT_THROW((void)r.run(3), ls::ambiguous_run); // two vessels have run 3
+}
+
+TEST_F(logstore_test, real_time_runs_need_contiguous_states_not_every_command)
+{
+    ls::writer w(db());
+    auto run = make_run(1, 0);
+    run.mode = "realtime";
+    // A plant's own real-time run: the pilot answers some states, docks at state 12, the plant
+    // has published up to 14 by then.
+    w.begin_run(run);
+    for (std::int64_t k = 0; k <= 14; ++k) {
+        w.add_state(make_state(1, k), boat);
+        if (k % 3 == 0 && k <= 12) {
+            w.add_command(make_command(1, k), boat);
+        }
+    }
+    end_run(w, boat, 1, ls::outcome_docked, 12, "pilot");
+    auto v = w.finish_run(boat, 1, false);
+    ASSERT_TRUE(v);
+    EXPECT_TRUE(v->complete) << v->detail;
+    EXPECT_EQ(v->last_state_step, 14);
+    // A feed's run docked at the feed's step 9 with only states 0..7 logged: 8 and 9 missing.
+    run.run_id = 2;
+    w.begin_run(run);
+    for (std::int64_t k = 0; k <= 7; ++k) {
+        const auto nav = gnss_nav(k);
+        w.add_state(make_state(2, k), boat, &nav);
+    }
+    end_run(w, boat, 2, ls::outcome_docked, 9, "pilot");
+    EXPECT_FALSE(w.finish_run(boat, 2, false));
+    v = w.finish_run(boat, 2, true);
+    ASSERT_TRUE(v);
+    EXPECT_EQ(v->detail, "states 8..9 missing (of 0..9)");
+    // A plant's real-time run timed out at 30 with states 0..29: state 30 missing.
+    run.run_id = 3;
+    w.begin_run(run);
+    write_samples(w, boat, 3, {29, -1, -1});
+    end_run(w, boat, 3, ls::outcome_timeout, 30, "plant");
+    v = w.finish_run(boat, 3, true);
+    ASSERT_TRUE(v);
+    EXPECT_EQ(v->detail, "states 30 missing (of 0..30)");
+    // Lockstep keeps its rule: the same states and commands are incomplete there.
+    w.begin_run(make_run(4, 0));
+    for (std::int64_t k = 0; k <= 14; ++k) {
+        w.add_state(make_state(4, k), boat);
+        if (k % 3 == 0 && k <= 12) {
+            w.add_command(make_command(4, k), boat);
+        }
+    }
+    end_run(w, boat, 4, ls::outcome_docked, 12, "pilot");
+    EXPECT_FALSE(w.finish_run(boat, 4, false));
+    v = w.finish_run(boat, 4, true);
+    ASSERT_TRUE(v);
+    EXPECT_FALSE(v->complete);
+    EXPECT_EQ(v->last_state_step, 13);
+}
+
 } // namespace

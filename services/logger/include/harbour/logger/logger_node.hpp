@@ -7,6 +7,9 @@
 // records runs.complete and publishes RunEvent LOGGED (reason "complete", or what is missing), so
 // that whoever drives the runs knows the run is on disk, whole or not. It announces its Presence
 // (role logger): a plant told to wait for a logger starts a run only when it hears everything.
+// It also records the plant's true state (topic harbour_ShipStateTruth) as vessel "<v>.truth",
+// and ShipStates of no run (run_id 0) in one live run per session and vessel, ended STOPPED
+// "logger stopped" when it stops (docs/logging.md).
 
 #include "harbour/dds/dds.hpp"
 #include "harbour/logstore/writer.hpp"
@@ -38,7 +41,10 @@ struct logger_options {
 // What a user of the logger cares about; summary() prints them on one line.
 struct logger_counters {
     std::uint64_t states = 0, commands = 0, waves = 0, events = 0, controls = 0, goals = 0;
-    std::uint64_t ignored = 0; // run_id 0, negative step, other vessel
+    std::uint64_t truth = 0; // states of the truth topic, in runs (vessel "<v>.truth")
+    std::uint64_t live = 0; // states of no run (run_id 0), in the session's live runs
+    std::uint64_t ignored
+        = 0; // commands, forces, events of no run (run_id 0), negative step, other vessel
     std::uint64_t gaps = 0; // gaps reported (each may span several steps)
     std::uint64_t missing_steps = 0;
     std::uint64_t complete = 0, incomplete = 0; // verdicts given
