@@ -199,8 +199,10 @@ struct nav_node::impl {
             nav_io::gpsd_callbacks cb;
             cb.on_tpv = [this, i](const nav_io::gpsd_tpv& t) { n.guarded([&] { on_tpv(i, t); }); };
             cb.on_heading = [this, i](const nav::heading& h) { n.guarded([&] { on_att(i, h); }); };
+            // gpsd passes sentences through whether or not it has a fix: only its TPV fixes
+            // and ATT headings tell that it is up.
             cb.on_nmea = [this, i](std::string_view line, nav::wall_time at) {
-                n.guarded([&] { on_line(i, line, at); });
+                n.guarded([&] { on_line(i, line, at, false); });
             };
             cb.on_status = [this, i](const nav_io::source_status& st) {
                 n.guarded([&] { on_status(i, st); });
@@ -259,9 +261,11 @@ struct nav_node::impl {
         }
     }
 
-    void on_line(std::size_t i, std::string_view line, nav::wall_time at)
+    void on_line(std::size_t i, std::string_view line, nav::wall_time at, bool is_data = true)
     {
-        data_from(i);
+        if (is_data) {
+            data_from(i);
+        }
         std::string text(line);
         text.push_back('\n');
         reader.feed(text, [&](const nmea::reader::result& r) {
