@@ -386,7 +386,7 @@ void stop_nav(harbour::test::child_process& nav)
 } // namespace
 
 // 1. Every log replayed from file as fast as it can be read.
-TEST(nav, replayed_logs_end_at_their_last_fix_and_heading)
+TEST(nav_node, replayed_logs_end_at_their_last_fix_and_heading)
 {
     if (!fs::is_directory(logs_dir)) {
         GTEST_SKIP() << "no receiver logs at " << logs_dir;
@@ -448,7 +448,7 @@ TEST(nav, replayed_logs_end_at_their_last_fix_and_heading)
 }
 
 // 1b. The four gpsd logs through gpsfake's gpsd: positions from its TPV equal its golden.
-TEST(nav, gpsd_logs_end_at_the_golden_last_fix)
+TEST(nav_node, gpsd_logs_end_at_the_golden_last_fix)
 {
     if (!fs::is_directory(logs_dir) || !fs::exists("/usr/bin/gpsfake")) {
         GTEST_SKIP() << "no receiver logs at " << logs_dir << " or no gpsfake";
@@ -599,7 +599,7 @@ ann::model constant_model(double rudder_rad, double rpm)
 
 // 2. A TCP feed that goes silent in a run: the pose goes, the controller answers rpm 0, the feed
 // comes back, and the nav says so once each way.
-TEST(nav, silent_feed_costs_the_pose_and_the_controller_answers_rpm_0)
+TEST(nav_node, silent_feed_costs_the_pose_and_the_controller_answers_rpm_0)
 {
     constexpr int domain = 178;
     constexpr double stale_after_s = 1.0, rate_hz = 10.0;
