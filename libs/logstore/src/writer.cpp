@@ -749,6 +749,11 @@ std::optional<run_verdict> writer::finish_run(
         }
         v.last_state_step = std::max(last_seen, same_clock ? terminal->step : -1);
         needs = {{stream_states, v.last_state_step}};
+        if (!same_clock && !force && t.stored != true) {
+            // Nothing says which state is the last: states still on their way would be judged
+            // beyond the end. Decided when forced (the logger's patience, its shutdown).
+            return std::nullopt;
+        }
     }
     if (t.stored == true) {
         // Never 1 into 0: samples are never removed, so what was complete stays complete (a

@@ -1,7 +1,9 @@
-# harbour-logger as a process, fed by an in-test publisher on loopback (domains 40–41).
+# harbour-logger as a process, fed by an in-test publisher on loopback (domains 40–42); the
+# live-feed case reads the log back with the harbour CLI.
 harbour_add_test(logger_test SOURCES logger_test.cpp
-  DEPS harbour::launch harbour::logstore harbour::dds
+  DEPS harbour::launch harbour::logstore harbour::dds harbour::test_common
+    nlohmann_json::nlohmann_json
   TIMEOUT 120
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 target_compile_definitions(logger_test PRIVATE HARBOUR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(logger_test harbour-logger)
+add_dependencies(logger_test harbour-logger harbour)

@@ -1124,7 +1124,8 @@ TEST_F(logstore_test, live_runs_number_states_by_arrival_above_every_wire_run_id
         w.add_live_state(make_state(0, 3), "boat2");
         EXPECT_EQ(w.open_live_runs(), (std::vector<ls::run_key>{{boat, first}, {"boat2", first}}));
         w.end_live_run({boat, first}, "logger", "logger stopped");
-        const auto v = w.finish_run(boat, first, false);
+        EXPECT_FALSE(w.finish_run(boat, first, false)); // nothing says which state is the last
+        const auto v = w.finish_run(boat, first, true);
         ASSERT_TRUE(v);
         EXPECT_TRUE(v->complete) << v->detail;
         EXPECT_EQ(v->last_state_step, 3);
@@ -1184,7 +1185,8 @@ TEST_F(logstore_test, a_truth_run_is_decided_on_its_feeds_terminal_event)
         EXPECT_TRUE(w.undecided_runs().empty());
         end_run(w, boat, 3, ls::outcome_timeout, 50, "plant"); // the plant's step 50
         EXPECT_EQ(w.undecided_runs(), (run_list{{boat, 3}, {truth, 3}}));
-        const auto feed = w.finish_run(boat, 3, false);
+        EXPECT_FALSE(w.finish_run(boat, 3, false)); // more of the feed's states may come
+        const auto feed = w.finish_run(boat, 3, true);
         ASSERT_TRUE(feed); // states 0..20 of the feed; the plant's 50 is not the feed's
         EXPECT_TRUE(feed->complete) << feed->detail;
         EXPECT_EQ(feed->last_state_step, 20);

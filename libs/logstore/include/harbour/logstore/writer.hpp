@@ -89,7 +89,9 @@ public:
     // A real-time, live or truth run: complete when states 0..L are all logged, L the last state
     // logged, or k when that is larger and k counts the same states (real time: unless the
     // plant ended a run whose states come from a navigation feed; truth: when the plant ended
-    // it; live: never). Commands and wave forces are not required. A truth run ("<v>.truth")
+    // it; live: never). Commands and wave forces are not required. When k does not count the
+    // states, only a forced call decides (nothing else tells which state is the last). A truth
+    // run ("<v>.truth")
     // takes the terminal event of run (v, run_id) and, when decided, that run's parameters and
     // outcome.
     // Returns nullopt while the terminal event has not come, or while something is missing and
