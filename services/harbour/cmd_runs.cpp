@@ -70,7 +70,7 @@ std::string fixed_or_dash(const std::optional<double>& v)
 void print_table(const std::vector<harbour::logstore::run_info>& runs)
 {
     // source last: scripts that read the older columns by position keep working.
-    std::printf("%6s  %-8s %-6s %8s %8s %9s  %-10s %-8s %8s %7s %5s %8s  %-10s\n", "run", "vessel",
+    std::printf("%6s  %-8s %-6s %8s %8s %9s  %-10s %-8s %8s %7s %5s %8s  %s\n", "run", "vessel",
         "cond", "x0_m", "y0_m", "psi0_deg", "commander", "outcome", "time_s", "steps", "gaps",
         "complete", "source");
     for (const auto& r : runs) {
@@ -79,7 +79,7 @@ void print_table(const std::vector<harbour::logstore::run_info>& runs)
         // A live run has no condition or commander of its own: its mode says what it is.
         const std::string cond = r.condition.empty() ? r.mode.empty() ? "-" : r.mode : r.condition;
         const std::string commander = r.commander.empty() ? "-" : r.commander;
-        std::printf("%6lld  %-8s %-6s %8.2f %8.2f %9.2f  %-10s %-8s %8s %7s %5lld %8s  %-10s\n",
+        std::printf("%6lld  %-8s %-6s %8.2f %8.2f %9.2f  %-10s %-8s %8s %7s %5lld %8s  %s\n",
             static_cast<long long>(r.run_id), r.vessel_id.c_str(), cond.c_str(), r.x0, r.y0,
             r.psi0 * deg_per_rad, commander.c_str(), r.outcome.value_or("-").c_str(),
             fixed_or_dash(r.time_s).c_str(), steps.c_str(), static_cast<long long>(r.gaps),

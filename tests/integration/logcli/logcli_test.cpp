@@ -228,7 +228,7 @@ TEST_F(logcli_test, runs_show_whether_each_log_is_complete)
     EXPECT_TRUE(j[1]["complete_detail"].is_null());
     EXPECT_EQ(j[2]["complete"], false);
     EXPECT_EQ(j[2]["complete_detail"], "states 3, 6 missing (of 0..6)");
-    // Every field of before, in its order, then the two new ones.
+    // Every field of before, in its order, then the new ones (source: schema version 3).
     std::vector<std::string> keys;
     for (const auto& [key, value] : j[0].items()) {
         keys.push_back(key);
@@ -236,7 +236,8 @@ TEST_F(logcli_test, runs_show_whether_each_log_is_complete)
     EXPECT_EQ(keys,
         (std::vector<std::string>{"run_id", "vessel_id", "condition", "initial", "goal",
             "commander", "mode", "seed", "dt", "substeps", "outcome", "time_s", "steps", "reason",
-            "origin", "gaps", "complete", "complete_detail"}));
+            "origin", "gaps", "complete", "complete_detail", "source"}));
+    EXPECT_TRUE(j[0]["source"].is_null()); // states written without their source
 
     const auto table = harbour("runs --db " + db);
     ASSERT_EQ(table.status, 0);
@@ -246,11 +247,25 @@ TEST_F(logcli_test, runs_show_whether_each_log_is_complete)
         rows.push_back(line);
     }
     ASSERT_EQ(rows.size(), 4u);
-    auto last_word = [](const std::string& line) { return line.substr(line.rfind(' ') + 1); };
-    EXPECT_EQ(last_word(rows[0]), "complete");
-    EXPECT_EQ(last_word(rows[1]), "yes");
-    EXPECT_EQ(last_word(rows[2]), "-");
-    EXPECT_EQ(last_word(rows[3]), "no");
+    // The completeness column, then the source column last.
+    auto words = [](const std::string& line) {
+        std::istringstream w(line);
+        std::vector<std::string> out;
+        for (std::string word; w >> word;) {
+            out.push_back(word);
+        }
+        return out;
+    };
+    auto from_end = [&](const std::string& line, std::size_t i) {
+        const auto w = words(line);
+        return w.size() > i ? w[w.size() - 1 - i] : std::string();
+    };
+    EXPECT_EQ(from_end(rows[0], 1), "complete");
+    EXPECT_EQ(from_end(rows[1], 1), "yes");
+    EXPECT_EQ(from_end(rows[2], 1), "-");
+    EXPECT_EQ(from_end(rows[3], 1), "no");
+    EXPECT_EQ(from_end(rows[0], 0), "source");
+    EXPECT_EQ(from_end(rows[1], 0), "-");
 }
 
 TEST_F(logcli_test, export_needs_the_vessel_only_when_a_run_id_is_shared)
