@@ -2,6 +2,10 @@
 // Table 4). Runs plant, wave provider (in waves), controller and logger as processes in lockstep
 // until DOCKED or the time limit, prints the predicted motion states at a readable interval and a
 // verdict (or one JSON object with --json). Exit 0 docked, 1 not docked, 2 bad input.
+//
+// --feed nmea flies the same through the navigation path in real time: the plant as a simulated
+// GNSS receiver, [gpsd,] harbour-nav, the same controller; the table shows what the feed made
+// of the boat, and the verdict adds the true error (the plant's own state) beside the feed's.
 
 #include "cli_flags.hpp"
 #include "command.hpp"
@@ -46,6 +50,10 @@ struct predict_options {
     std::string log_level = "warn";
     bool quiet = false;
     std::string pin = "auto";
+    std::string feed = "plant";
+    bool gpsd = false;
+    double warp = 1.0;
+    std::string harbour_file;
     harbour::scenario::scenario sc;
 };
 
@@ -89,7 +97,16 @@ predict_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>()->default_value(""))("log-level",
         "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("h,help", "this help");
+        "quiet", "do not re-print the children's output")("feed",
+        "where the controller's states come from: plant (its ShipState, lockstep) or nmea (the "
+        "plant as a simulated GNSS receiver → harbour-nav, in real time)",
+        cxxopts::value<std::string>()->default_value("plant"))(
+        "gpsd", "--feed nmea: through gpsd (simulated receiver → gpsd → harbour-nav)")("warp",
+        "--feed nmea: sim seconds per wall second (without --gpsd; gpsd's path times the heading "
+        "on the wall clock)",
+        cxxopts::value<std::string>()->default_value("1"))("harbour",
+        "--feed nmea: harbour file with the datum (default: the shipped example)",
+        cxxopts::value<std::string>())("h,help", "this help");
     harbour::cli::add_pin_flag(opts);
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Exit status: 0 docked, 1 not docked (TIMEOUT, FAULT, ABORTED), 2 bad "
@@ -161,6 +178,26 @@ predict_options parse_options(int argc, char** argv)
     o.log_level = args["log-level"].as<std::string>();
     o.quiet = args.count("quiet") != 0 || o.json;
     o.pin = harbour::cli::read_pin_flag(args);
+    o.feed = args["feed"].as<std::string>();
+    if (o.feed != "plant" && o.feed != "nmea") {
+        throw harbour::common::input_error("--feed: '" + o.feed + "' is not one of plant, nmea");
+    }
+    o.gpsd = args.count("gpsd") != 0;
+    o.warp = harbour::common::parse_number(args["warp"].as<std::string>(), "--warp");
+    if (!(o.warp > 0.0 && o.warp <= 100.0)) {
+        throw harbour::common::input_error("--warp: must be in (0, 100]");
+    }
+    if (o.feed != "nmea" && (o.gpsd || args.count("harbour") || args.count("warp"))) {
+        throw harbour::common::input_error("--gpsd, --warp and --harbour go with --feed nmea");
+    }
+    if (o.gpsd && o.warp != 1.0) {
+        throw harbour::common::input_error(
+            "--warp with --gpsd: gpsd passes no rate of turn, harbour-nav then takes it from the "
+            "heading's rate on the wall clock, which is only right at warp 1");
+    }
+    if (args.count("harbour")) {
+        o.harbour_file = fs::absolute(args["harbour"].as<std::string>()).string();
+    }
     return o;
 }
 
@@ -253,6 +290,12 @@ int run_predict(int argc, char** argv)
     spec.time_limit_s = o.time_limit_s;
     spec.step_timeout_s = o.sc.step_timeout_s;
     spec.run_timeout_s = 120.0 + o.time_limit_s / 10.0;
+    const bool feed = o.feed == "nmea";
+    if (feed) {
+        spec.realtime = true;
+        spec.warp = o.warp;
+        spec.run_timeout_s = 60.0 + o.time_limit_s / o.warp;
+    }
 
     harbour::cli::session_options so;
     so.domain = o.domain;
@@ -264,6 +307,9 @@ int run_predict(int argc, char** argv)
     so.with_waves = o.condition == harbour::scenario::condition::waves;
     so.commander = "controller";
     so.model = fs::absolute(o.model).string();
+    so.feed = o.feed;
+    so.gpsd = o.gpsd;
+    so.harbour_file = o.harbour_file;
     harbour::cli::run_result r;
     {
         harbour::cli::cosim_session session(so);
@@ -282,7 +328,18 @@ int run_predict(int argc, char** argv)
     }
     const bool docked = r.outcome == "DOCKED";
     const harbour::logstore::reader log(db);
-    const auto rows = log.steps(spec.run_id);
+    const auto rows = log.steps(so.vessel, spec.run_id);
+    // Through the feed, the boat's true state (logged by the plant beside it) at the end.
+    std::optional<harbour::dynamics::state> truth;
+    harbour::guidance::docking_error truth_err{};
+    if (feed) {
+        const auto t = log.steps(so.vessel + ".truth", spec.run_id);
+        if (!t.empty()) {
+            const auto& last = t.back().state;
+            truth = harbour::dynamics::state{last.x, last.y, last.psi, last.u, last.v, last.r};
+            truth_err = harbour::guidance::error_to(*truth, o.goal);
+        }
+    }
     if (o.json) {
         nlohmann::json j;
         j["docked"] = docked;
@@ -299,6 +356,13 @@ int run_predict(int argc, char** argv)
             {"psi_deg", r.final_state.psi / deg}, {"u", r.final_state.u}};
         j["error"] = {{"x", r.err.x_m}, {"y", r.err.y_m}, {"psi_deg", r.err.psi_rad / deg}};
         j["db"] = o.db.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.db);
+        j["feed"] = o.feed;
+        if (truth) {
+            j["truth_final"] = {
+                {"x", truth->x}, {"y", truth->y}, {"psi_deg", truth->psi / deg}, {"u", truth->u}};
+            j["truth_error"] = {
+                {"x", truth_err.x_m}, {"y", truth_err.y_m}, {"psi_deg", truth_err.psi_rad / deg}};
+        }
         std::cout << j.dump() << '\n';
     } else {
         std::printf("\n%8s %9s %9s %9s %7s %7s %9s %9s %7s\n", "t_s", "x_m", "y_m", "psi_deg",
@@ -325,6 +389,11 @@ int run_predict(int argc, char** argv)
         } else {
             std::printf("\nNOT DOCKED: %s%s%s\n", r.outcome.c_str(), r.reason.empty() ? "" : " — ",
                 r.reason.c_str());
+        }
+        if (truth) {
+            std::printf("true state at the end: error x %+.2f m, y %+.2f m, ψ %+.2f° (the feed's "
+                        "above)\n",
+                truth_err.x_m, truth_err.y_m, truth_err.psi_rad / deg);
         }
         if (!o.db.empty()) {
             std::printf("run %u logged in %s\n", spec.run_id, o.db.c_str());

@@ -11,13 +11,16 @@
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
 
+#include <arpa/inet.h>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <netinet/in.h>
 #include <string>
+#include <sys/socket.h>
 #include <unistd.h>
 #include <vector>
 
@@ -57,6 +60,27 @@ constexpr const char* session_dds_xml
 // steps per second grow with the vessels (docs/benchmarks.md). One vessel keeps the
 // receive-thread fast path: nothing to batch there.
 constexpr const char* batch_dds_xml = "<Internal><WriteBatch>true</WriteBatch></Internal>";
+
+// A TCP port on 127.0.0.1 that nothing listens on now (the kernel's pick). Another process may
+// take it before ours binds it; ours then fails at start-up, naming the port.
+int free_loopback_port()
+{
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0) {
+        throw std::runtime_error("socket: cannot pick a free port");
+    }
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0
+        && ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+    ::close(fd);
+    if (!ok) {
+        throw std::runtime_error("bind: cannot pick a free port on 127.0.0.1");
+    }
+    return ntohs(a.sin_port);
+}
 
 } // namespace
 
@@ -105,6 +129,8 @@ struct cosim_session::impl {
     launch::process* plant = nullptr;
     launch::process* commander = nullptr;
     launch::process* wave = nullptr;
+    launch::process* nav = nullptr;
+    launch::process* gpsd = nullptr;
     launch::cpu_placement placement;
     double discovery_s = 0.0;
     std::string stop_reason;
@@ -178,6 +204,16 @@ cosim_session::cosim_session(session_options options)
     if (o.vessels < 1) {
         throw common::input_error("--vessels: must be at least 1");
     }
+    if (o.feed != "plant" && o.feed != "nmea") {
+        throw common::input_error("--feed: '" + o.feed + "' is not one of plant, nmea");
+    }
+    const bool nmea = o.feed == "nmea";
+    if (nmea && o.vessels != 1) {
+        throw common::input_error("--feed nmea: one vessel only (one receiver, one harbour-nav)");
+    }
+    if (o.gpsd && !nmea) {
+        throw common::input_error("--gpsd: only with --feed nmea");
+    }
     const std::string bin = executable_dir();
     const auto ship = o.config.empty() ? dynamics::ship_params{} : config::load_ship_file(o.config);
     // The wave parameters travel with λ in metres, which needs the ship's length.
@@ -243,9 +279,25 @@ cosim_session::cosim_session(session_options options)
         return p;
     };
     const auto t_start = steady::now();
+    // The navigation path: the plant's sentences on a loopback TCP port, gpsd (if asked) on
+    // another, both datums from one harbour file.
+    std::vector<std::string> plant_extra = {"--wait-for", "logger"};
+    std::string nmea_url, harbour_file;
+    int gpsd_port = 0;
+    if (nmea) {
+        harbour_file = o.harbour_file.empty()
+            ? config::find_share_file("harbours/example.toml", bin)
+            : fs::absolute(o.harbour_file).string();
+        nmea_url = "127.0.0.1:" + std::to_string(free_loopback_port());
+        plant_extra.insert(
+            plant_extra.end(), {"--nmea-out", "tcp://" + nmea_url, "--harbour", harbour_file});
+        if (o.gpsd) {
+            gpsd_port = free_loopback_port();
+        }
+    }
     // Every lockstep run waits until the logger hears it whole (the plant's readiness check).
     s.plant = &s.children.start(
-        spec("plant", "harbour-plant", answering_args({"--wait-for", "logger"}), cpus.plant), sink);
+        spec("plant", "harbour-plant", answering_args(plant_extra), cpus.plant), sink);
     if (o.commander == "pilot") {
         s.commander = &s.children.start(
             spec("pilot", "harbour-pilot", answering_args({}), cpus.commander), sink);
@@ -257,6 +309,20 @@ cosim_session::cosim_session(session_options options)
     if (o.with_waves) {
         s.wave
             = &s.children.start(spec("wave", "harbour-wave", answering_args({}), cpus.wave), sink);
+    }
+    if (nmea) {
+        std::vector<std::string> nav_args = {"--harbour", harbour_file};
+        if (o.gpsd) {
+            // gpsd decodes position and speed (TPV) and the HCHDT heading (ATT); its NMEA pass-
+            // through feeds harbour-nav's own reader for the rest. harbour-nav reconnects to it:
+            // gpsd starts once the plant's server listens (it gives up on a source it cannot
+            // open at start-up).
+            nav_args.insert(nav_args.end(), {"--gpsd", "127.0.0.1:" + std::to_string(gpsd_port)});
+        } else {
+            nav_args.insert(nav_args.end(), {"--nmea", "tcp://" + nmea_url});
+        }
+        s.nav = &s.children.start(
+            spec("nav", "harbour-nav", common_args(nav_args), cpus.commander), sink);
     }
     // The logger with them, on the last participant index, whatever the order in which they
     // come up. Cyclone sends a sample to its readers one after the other in the order of their
@@ -291,7 +357,19 @@ cosim_session::cosim_session(session_options options)
     if (o.with_waves) {
         names.push_back("wave");
     }
+    if (nmea) {
+        names.push_back("nav");
+    }
     s.await_presence(names);
+    if (o.gpsd) {
+        // -N foreground, -n poll the source without a client, -b read-only (never configure
+        // the "receiver"), -S its port; it listens on loopback only.
+        const std::string exe = ::access("/usr/sbin/gpsd", X_OK) == 0 ? "/usr/sbin/gpsd" : "gpsd";
+        s.gpsd = &s.children.start(
+            launch::process_spec{"gpsd", exe,
+                {"-N", "-n", "-b", "-S", std::to_string(gpsd_port), "tcp://" + nmea_url}, env},
+            sink);
+    }
     s.discovery_s = std::chrono::duration<double>(steady::now() - t_start).count();
 }
 
@@ -417,7 +495,7 @@ bool cosim_session::stop()
               }
           };
     std::vector<launch::process*> producers;
-    for (auto* p : {s.commander, s.wave, s.plant}) {
+    for (auto* p : {s.commander, s.wave, s.nav, s.gpsd, s.plant}) {
         if (p != nullptr) {
             producers.push_back(p);
         }

@@ -36,6 +36,14 @@ struct session_options {
     // CPU placement of the children: "auto" pins them when this process may use exactly two
     // CPUs (launch::place_cosim), "off" leaves them to the scheduler.
     std::string pin = "auto";
+    // Where the commander's ShipStates come from (docs/navigation.md): "plant" — the plant
+    // publishes them; "nmea" — the plant feeds a simulated receiver (NMEA over TCP on loopback),
+    // harbour-nav reads it, through gpsd when `gpsd`, and publishes the ShipState the commander
+    // answers, while the plant's true state is logged as vessel "<vessel>.truth". Real-time runs
+    // only.
+    std::string feed = "plant";
+    bool gpsd = false;
+    std::string harbour_file; // the datum for "nmea" ("": the shipped example harbour)
 };
 
 // The vessel ids of a session: `vessel` alone, or for K > 1 its name without trailing digits

@@ -87,8 +87,9 @@ void add_stale_after_flag(cxxopts::Options& options)
 {
     options.add_options()("stale-after",
         "a ShipState older than this many seconds by its measurement time is not steered on: "
-        "rpm 0, rudder held (any mode; lockstep states have no measurement time)",
-        cxxopts::value<std::string>()->default_value("0.5"));
+        "rpm 0, rudder held (any mode; lockstep states have no measurement time). A little more "
+        "than the slowest input's period: 0.3 suits a 10 Hz feed, a 1 Hz receiver needs 1.2",
+        cxxopts::value<std::string>()->default_value("0.3"));
 }
 
 double read_stale_after(const cxxopts::ParseResult& result)

@@ -736,3 +736,71 @@ TEST(nav_node, silent_feed_costs_the_pose_and_the_controller_answers_rpm_0)
     EXPECT_EQ(count(": back after "), 1u) << out;
     EXPECT_NE(out.find("outages 1;"), std::string::npos) << out;
 }
+
+// 3. The same silence with every flag at its default: the controller's own staleness limit on the
+// state's measurement time stops the boat within 0.5 s of the receiver's last sentence, before
+// the nav's estimator has given up on the pose.
+TEST(nav_node, silent_receiver_gets_rpm_0_within_half_a_second_by_default)
+{
+    constexpr int domain = 177;
+    const harbour::nav::datum origin{34.7175, 135.3325, 0.0};
+    feed f(origin);
+    const std::string model = suite.path("m_default.json");
+    ann::save_model(constant_model(0.1, 500), model);
+    harness h(domain);
+    auto nav = suite.start(HARBOUR_NAV_EXE, "nav_default", domain,
+        {"--nmea", "tcp://127.0.0.1:" + std::to_string(f.port()), "--origin", "34.7175,135.3325"});
+    auto controller
+        = suite.start(HARBOUR_CONTROLLER_EXE, "controller_default", domain, {"--model", model});
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            return !h.all_states().empty()
+                && (h.all_states().back().valid & harbour_msg_STATE_VALID_POSE) != 0;
+        },
+        10s))
+        << nav->output();
+    ASSERT_TRUE(controller->wait_output("controller", 5s));
+    std::this_thread::sleep_for(500ms); // the controller's readers match the harness's writers
+    harbour::test::run_spec r;
+    r.mode = harbour_msg_MODE_REALTIME;
+    r.commander = "controller";
+    r.step_timeout_s = 30;
+    h.start(r);
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            for (const auto& c : h.commands()) {
+                if (c.c.run_id == 1 && c.c.rpm == 500.0) {
+                    return true;
+                }
+            }
+            return false;
+        },
+        10s))
+        << controller->output() << nav->output();
+    const std::size_t commands_before = h.commands().size();
+    const auto last_sent = f.pause();
+    std::optional<steady::time_point> rpm0_at;
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            for (std::size_t i = commands_before; i < h.commands().size(); ++i) {
+                const auto& c = h.commands()[i];
+                if (c.c.run_id == 1 && c.c.rpm == 0.0) {
+                    rpm0_at = c.at;
+                    return true;
+                }
+            }
+            return false;
+        },
+        3s))
+        << controller->output();
+    const double rpm0_s = std::chrono::duration<double>(*rpm0_at - last_sent).count();
+    std::printf("receiver silent: rpm 0 %.3f s after its last sentence (defaults)\n", rpm0_s);
+    EXPECT_LT(rpm0_s, 0.5);
+    EXPECT_GT(rpm0_s, 0.2) << "not before the state could be stale";
+    f.resume();
+    stop_nav(*nav);
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    EXPECT_NE(controller->output().find("old (> 0.30 s): rpm 0"), std::string::npos)
+        << controller->output();
+}

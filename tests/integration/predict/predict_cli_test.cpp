@@ -133,6 +133,73 @@ TEST_F(predict_cli, docks_from_an_unseen_heading)
     EXPECT_NEAR(std::abs(e.at("y").get<double>()), std::abs(f.at("y").get<double>() - 35.0), 1e-6);
 }
 
+// (a') Table 4's first calm case through the navigation path: the plant as a simulated GNSS
+// receiver (NMEA over loopback TCP), [gpsd,] harbour-nav, the same controller binary and model,
+// in real time. It docks within 5 % by the feed's state and by the boat's true one, the two
+// agree (a noiseless receiver: the feed's final state is the truth of a moment before), and it
+// docks about when the plant's own ShipState path does.
+void expect_docks_through_the_feed(const nlohmann::json& feed, const nlohmann::json& plant)
+{
+    EXPECT_TRUE(feed.at("docked").get<bool>()) << feed.dump();
+    EXPECT_EQ(feed.at("feed"), "nmea");
+    for (const char* which : {"error", "truth_error"}) {
+        const auto& e = feed.at(which);
+        EXPECT_LE(std::abs(e.at("x").get<double>()), 0.05 * 75.0) << which;
+        EXPECT_LE(std::abs(e.at("y").get<double>()), 0.05 * 35.0) << which;
+        EXPECT_LE(std::abs(e.at("psi_deg").get<double>()), 0.05 * 15.0) << which;
+    }
+    const auto& f = feed.at("final");
+    const auto& t = feed.at("truth_final");
+    // The truth is the plant's last step, up to one feed period (0.1 s wall) after the feed's.
+    EXPECT_NEAR(f.at("x").get<double>(), t.at("x").get<double>(), 0.5);
+    EXPECT_NEAR(f.at("y").get<double>(), t.at("y").get<double>(), 0.5);
+    EXPECT_NEAR(f.at("psi_deg").get<double>(), t.at("psi_deg").get<double>(), 0.5);
+    EXPECT_NEAR(feed.at("time_s").get<double>(), plant.at("time_s").get<double>(), 10.0);
+}
+
+nlohmann::json last_json(const cli_result& r)
+{
+    const auto out = lines(r.out);
+    return out.empty() ? nlohmann::json() : nlohmann::json::parse(out.back());
+}
+
+TEST_F(predict_cli, docks_table_4_calm_through_the_nmea_feed)
+{
+    const auto plant = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3",
+        "--json", "--quiet", "--domain", "84"});
+    ASSERT_EQ(plant.status, 0) << describe(plant);
+    const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3", "--feed",
+                               "nmea", "--warp", "4", "--json", "--quiet", "--domain", "85"},
+        150);
+    ASSERT_EQ(r.status, 0) << describe(r);
+    expect_docks_through_the_feed(last_json(r), last_json(plant));
+}
+
+TEST_F(predict_cli, docks_table_4_calm_through_gpsd)
+{
+    const auto plant = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3",
+        "--json", "--quiet", "--domain", "83"});
+    ASSERT_EQ(plant.status, 0) << describe(plant);
+    const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3", "--feed",
+                               "nmea", "--gpsd", "--json", "--quiet", "--domain", "82"},
+        280);
+    ASSERT_EQ(r.status, 0) << describe(r);
+    expect_docks_through_the_feed(last_json(r), last_json(plant));
+}
+
+TEST_F(predict_cli, feed_flags_without_the_feed_are_refused)
+{
+    for (const std::vector<std::string>& extra : {std::vector<std::string>{"--gpsd"},
+             {"--warp", "2"}, {"--feed", "gnss"}, {"--feed", "nmea", "--gpsd", "--warp", "2"}}) {
+        std::vector<std::string> args
+            = {"predict", "--model", model.string(), "--initial", "0,0,15", "--domain", "89"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const auto r = harbour(args, 30);
+        EXPECT_EQ(r.status, 2) << describe(r);
+        EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    }
+}
+
 // (b) A model path that does not exist: exit 2, one line naming the file, nothing started.
 TEST_F(predict_cli, missing_model_is_one_line_naming_the_file)
 {

@@ -91,7 +91,7 @@ struct commander_settings {
     std::string vessel; // answer only this vessel; empty: every vessel
     command_source source = command_source::pilot;
     // A state older than this by its measurement time is no state (s).
-    double stale_after_s = 0.5;
+    double stale_after_s = 0.3;
 };
 
 struct commander_counters {

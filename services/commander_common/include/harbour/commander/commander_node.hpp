@@ -38,7 +38,9 @@ struct commander_options {
     // one at a time, under the node's lock, never concurrently.
     bool listener_dispatch = true;
     // A state older than this by its measurement time is answered rpm 0, rudder held (s).
-    double stale_after_s = 0.5;
+    // 0.3 s: a receiver that goes silent stops the boat within half a second of its last
+    // sentence, with a 10 Hz feed's own age (≤ 0.1 s) well inside it.
+    double stale_after_s = 0.3;
 };
 
 class commander_node {
