@@ -192,4 +192,25 @@ TEST_F(up_test, the_shipped_waves_launch_file_loads_with_a_niced_logger)
     EXPECT_EQ(out.find("nice -n"), logger + line.find("nice -n")) << out;
 }
 
+TEST_F(up_test, the_shipped_gnss_and_hil_launch_files_load)
+{
+    auto g = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/gnss.toml", {"--print"});
+    ASSERT_TRUE(g->wait().success()) << output();
+    auto out = output();
+    for (const char* name : {"[logger]", "[nav]", "[controller]"}) {
+        EXPECT_NE(out.find(name), std::string::npos) << out;
+    }
+    EXPECT_EQ(out.find("[plant]"), std::string::npos) << "no plant on a boat: " << out;
+    EXPECT_NE(out.find("--nmea udp://:10110"), std::string::npos) << out;
+    EXPECT_NE(out.find("harbours/example.toml"), std::string::npos) << out;
+    auto h = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/hil.toml", {"--print"});
+    ASSERT_TRUE(h->wait().success()) << output();
+    out = output();
+    for (const char* name : {"[plant]", "[nav]", "[controller]", "[logger]"}) {
+        EXPECT_NE(out.find(name), std::string::npos) << out;
+    }
+    EXPECT_NE(out.find("--nmea-out tcp://127.0.0.1:10111"), std::string::npos) << out;
+    EXPECT_NE(out.find("--nmea tcp://127.0.0.1:10111"), std::string::npos) << out;
+}
+
 } // namespace
