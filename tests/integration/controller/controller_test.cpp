@@ -3,6 +3,7 @@
 // RunControl, ModelUpdate) and records what the processes publish.
 
 #include "cli_harness.hpp"
+#include "constant_model.hpp"
 #include "harbour/ann/features.hpp"
 #include "harbour/ann/fit.hpp"
 #include "harbour/ann/model.hpp"
@@ -38,22 +39,7 @@ namespace {
 const std::string vessel = "boat1";
 const harbour::test::suite_files suite(HARBOUR_TEST_OUT_DIR);
 
-// A model that ignores its inputs: W = 0, so it commands the output scaler's mean.
-ann::model constant_model(double rudder_rad, double rpm)
-{
-    ann::model m;
-    m.feature_set = "paper";
-    m.features = ann::feature_quantities(ann::feature_set::paper);
-    m.targets = ann::target_quantities();
-    m.network = ann::mlp({3, 2}, ann::activation::identity);
-    m.network.layers()[0].weights.setZero();
-    m.network.layers()[0].bias.setZero();
-    m.input_scaler.mean = Eigen::VectorXd::Zero(3);
-    m.input_scaler.scale = Eigen::VectorXd::Ones(3);
-    m.output_scaler.mean = Eigen::Vector2d(rudder_rad, rpm);
-    m.output_scaler.scale = Eigen::Vector2d(1.0, 1.0);
-    return m;
-}
+using harbour::test::constant_model;
 
 // The same commands from a network with `layers` hidden ReLU layers of `width` units, all
 // weights zero: a model file of some size, to parse while a run goes on.

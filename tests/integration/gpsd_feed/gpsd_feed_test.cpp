@@ -4,6 +4,7 @@
 // simulated truth worked out here with GeographicLib. gpsd is SIGKILLed and reaped by
 // child_process whatever the test's outcome.
 
+#include "gps_tools.hpp"
 #include "harbour/nav/simulated_receiver.hpp"
 #include "harbour/nmea_out/nmea_out.hpp"
 #include "test_process.hpp"
@@ -33,15 +34,7 @@ constexpr double pi = std::numbers::pi;
 
 std::uint16_t free_port()
 {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t len = sizeof a;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    ::close(fd);
-    return ntohs(a.sin_port);
+    return static_cast<std::uint16_t>(harbour::test::free_loopback_port());
 }
 
 // A non-blocking client connection to gpsd, retried until gpsd listens.

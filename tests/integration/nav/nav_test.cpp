@@ -5,6 +5,8 @@
 // within stale-after + 1/rate and have harbour-controller answer rpm 0, and be one lost/back pair.
 
 #include "cli_harness.hpp"
+#include "constant_model.hpp"
+#include "gps_tools.hpp"
 #include "harbour/ann/features.hpp"
 #include "harbour/ann/model.hpp"
 #include "harbour/dds/dds.hpp"
@@ -212,91 +214,8 @@ double angle_diff_deg(double a_deg, double b_deg)
     return std::abs(std::remainder(a_deg - b_deg, 360.0));
 }
 
-// --- gpsfake ------------------------------------------------------------------------------------
-
-// gpsfake (and the gpsd it starts) in a process group of its own, killed and reaped whatever
-// happens to the test.
-class gpsfake {
-public:
-    gpsfake(const std::vector<std::string>& args, const std::string& out_path)
-    {
-        const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-        if (out < 0) {
-            throw std::runtime_error("cannot open " + out_path);
-        }
-        const pid_t parent = ::getpid();
-        pid_ = ::fork();
-        if (pid_ == 0) {
-            ::setpgid(0, 0);
-            ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-            if (::getppid() != parent) {
-                ::_exit(127);
-            }
-            ::dup2(out, 1);
-            ::dup2(out, 2);
-            std::vector<std::string> argv{"/usr/bin/gpsfake"};
-            argv.insert(argv.end(), args.begin(), args.end());
-            std::vector<char*> c;
-            for (auto& a : argv) {
-                c.push_back(a.data());
-            }
-            c.push_back(nullptr);
-            ::execv(c[0], c.data());
-            ::_exit(127);
-        }
-        ::close(out);
-        if (pid_ < 0) {
-            throw std::runtime_error("fork failed");
-        }
-        ::setpgid(pid_, pid_);
-    }
-    ~gpsfake()
-    {
-        ::kill(-pid_, SIGTERM);
-        if (!wait_exit(2s)) {
-            ::kill(-pid_, SIGKILL);
-            int st = 0;
-            ::waitpid(pid_, &st, 0);
-        }
-        ::kill(-pid_, SIGKILL); // a gpsd that outlived gpsfake
-    }
-    gpsfake(const gpsfake&) = delete;
-    gpsfake& operator=(const gpsfake&) = delete;
-
-    bool wait_exit(std::chrono::milliseconds timeout)
-    {
-        const auto deadline = steady::now() + timeout;
-        while (!done_) {
-            int st = 0;
-            if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-                done_ = true;
-                break;
-            }
-            if (steady::now() >= deadline) {
-                break;
-            }
-            std::this_thread::sleep_for(10ms); // no descriptor tells a child's exit here
-        }
-        return done_;
-    }
-
-private:
-    pid_t pid_ = -1;
-    bool done_ = false;
-};
-
-unsigned free_tcp_port()
-{
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t len = sizeof a;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    ::close(fd);
-    return ntohs(a.sin_port);
-}
+using harbour::test::free_loopback_port;
+using harbour::test::gpsfake;
 
 // The last TPV with a position in a gpsd golden file.
 std::optional<std::pair<double, double>> golden_last_fix(const std::string& path)
@@ -463,7 +382,7 @@ TEST(nav_node, gpsd_logs_end_at_the_golden_last_fix)
         const auto golden = golden_last_fix(logs_dir + "/golden-gpsd-3.22/" + name + ".chk");
         ASSERT_TRUE(golden);
         const auto truth = read_log(log);
-        const unsigned port = free_tcp_port();
+        const unsigned port = free_loopback_port();
         harness h(domain);
         // 0.05 s per sentence, or less for a long log: the feed takes at most about 12 s.
         std::size_t lines = 0;
@@ -482,7 +401,7 @@ TEST(nav_node, gpsd_logs_end_at_the_golden_last_fix)
             {"--gpsd", "127.0.0.1:" + std::to_string(port), "--origin",
                 origin_flag(*truth.first_fix), "--stale-after", "30"});
         // gpsfake feeds the log, waits 5 s and exits (taking gpsd with it).
-        EXPECT_TRUE(fake.wait_exit(60s));
+        EXPECT_TRUE(fake.wait_exit(60s).has_value());
         ASSERT_TRUE(h.pump_until(
             [&] {
                 const auto g = h.last_geo();
@@ -579,21 +498,7 @@ private:
     std::thread thread_;
 };
 
-ann::model constant_model(double rudder_rad, double rpm)
-{
-    ann::model m;
-    m.feature_set = "paper";
-    m.features = ann::feature_quantities(ann::feature_set::paper);
-    m.targets = ann::target_quantities();
-    m.network = ann::mlp({3, 2}, ann::activation::identity);
-    m.network.layers()[0].weights.setZero();
-    m.network.layers()[0].bias.setZero();
-    m.input_scaler.mean = Eigen::VectorXd::Zero(3);
-    m.input_scaler.scale = Eigen::VectorXd::Ones(3);
-    m.output_scaler.mean = Eigen::Vector2d(rudder_rad, rpm);
-    m.output_scaler.scale = Eigen::Vector2d(1.0, 1.0);
-    return m;
-}
+using harbour::test::constant_model;
 
 } // namespace
 

@@ -2,6 +2,7 @@
 // golden output, the NMEA pass-through carries the log's sentences, the watchdog reports the
 // silence after the log ends once, and gpsd's exit is one outage.
 
+#include "gps_tools.hpp"
 #include "harbour/nav_io/gpsd_client.hpp"
 
 #include <gtest/gtest.h>
@@ -35,95 +36,9 @@ using namespace std::chrono_literals;
 namespace {
 
 const std::string logs = HARBOUR_NAV_LOGS;
-constexpr const char* gpsfake_exe = "/usr/bin/gpsfake";
 
-// gpsfake in a process group of its own (it starts gpsd as its child): the group is killed
-// and gpsfake reaped whatever happens to the test.
-class gpsfake_process {
-public:
-    gpsfake_process(const std::vector<std::string>& args, const std::string& log_path)
-    {
-        const int out = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-        if (out < 0) {
-            throw std::runtime_error("cannot open " + log_path);
-        }
-        const pid_t parent = ::getpid();
-        pid_ = ::fork();
-        if (pid_ == 0) {
-            ::setpgid(0, 0);
-            ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-            if (::getppid() != parent) {
-                ::_exit(127);
-            }
-            ::dup2(out, 1);
-            ::dup2(out, 2);
-            std::vector<std::string> argv{gpsfake_exe};
-            argv.insert(argv.end(), args.begin(), args.end());
-            std::vector<char*> cargs;
-            for (auto& a : argv) {
-                cargs.push_back(a.data());
-            }
-            cargs.push_back(nullptr);
-            ::execv(gpsfake_exe, cargs.data());
-            ::_exit(127);
-        }
-        ::close(out);
-        if (pid_ < 0) {
-            throw std::runtime_error("fork failed");
-        }
-        ::setpgid(pid_, pid_); // also from here, so that the group exists before any kill
-    }
-    ~gpsfake_process()
-    {
-        if (pid_ > 0) {
-            ::kill(-pid_, SIGTERM); // gpsfake and the gpsd it started
-            if (!wait_exit(2s)) {
-                ::kill(-pid_, SIGKILL);
-                int st = 0;
-                ::waitpid(pid_, &st, 0);
-            }
-        }
-        // gpsd may outlive a killed gpsfake by a moment; the group is gone once it has.
-        ::kill(-pid_, SIGKILL);
-    }
-    gpsfake_process(const gpsfake_process&) = delete;
-    gpsfake_process& operator=(const gpsfake_process&) = delete;
-
-    // gpsfake's exit status once it has exited within `timeout`.
-    std::optional<int> wait_exit(std::chrono::milliseconds timeout)
-    {
-        const auto deadline = std::chrono::steady_clock::now() + timeout;
-        while (!status_) {
-            int st = 0;
-            if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-                status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-                break;
-            }
-            if (std::chrono::steady_clock::now() >= deadline) {
-                break;
-            }
-            std::this_thread::sleep_for(10ms); // a child's exit has no descriptor to poll here
-        }
-        return status_;
-    }
-
-private:
-    pid_t pid_ = -1;
-    std::optional<int> status_;
-};
-
-unsigned free_tcp_port()
-{
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t len = sizeof a;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    ::close(fd);
-    return ntohs(a.sin_port);
-}
+using gpsfake_process = harbour::test::gpsfake;
+using harbour::test::gpsfake_exe;
 
 struct golden_tpv {
     double time_s = 0.0;
@@ -237,7 +152,7 @@ TEST(GpsdClient, FixesFromARealGpsdMatchItsGoldenAndTheSilenceAfterTheLogIsRepor
     o.backoff_initial = 50ms;
     o.backoff_max = 100ms;
 
-    const unsigned port = free_tcp_port();
+    const unsigned port = harbour::test::free_loopback_port();
     const std::string out_path = ::testing::TempDir() + "gpsfake_saab.log";
     // -1 once, -c 0.05 s per sentence (about 5 s for the log), then -W 5 s and exit 1.
     gpsfake_process fake(
