@@ -53,7 +53,7 @@ function(harbour_add_executable name)
 endfunction()
 
 # The test tiers, one per folder under tests/ (tests/CMakeLists.txt).
-set(HARBOUR_TEST_TIERS unit dds integration fuzz)
+set(HARBOUR_TEST_TIERS unit dds integration fuzz browser)
 
 # harbour_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [ENVIRONMENT ...] [TIMEOUT s])
 # A GoogleTest executable whose cases are discovered into CTest. DDS tests pass their own

@@ -1,12 +1,15 @@
-# Four tiers: unit (no DDS), dds (in-process, private domain), integration (real
-# processes on loopback), fuzz (libFuzzer targets for a bounded time, built with clang). Each
-# tier folder holds one subfolder per suite with its own CMakeLists.
+# Five tiers: unit (no DDS), dds (in-process, private domain), integration (real
+# processes on loopback), browser (the dashboard page in chromium), fuzz (libFuzzer targets for a
+# bounded time, built with clang). Each tier folder holds one subfolder per suite with its own
+# CMakeLists.
 # harbour_add_test labels every case with its tier and its suite folder's name (ctest -L unit,
 # ctest -L waves); a suite's LABELS add topics.
 set(HARBOUR_TEST_DDS_CONFIG ${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds-loopback.xml)
 harbour_add_subdirectories(unit)
 harbour_add_subdirectories(dds)
 harbour_add_subdirectories(integration)
+# browser: the dashboard page in a real browser (node, playwright-core, Debian's chromium).
+harbour_add_subdirectories(browser)
 # Not inside a fuzz tree itself: tests/fuzz builds one.
 if(NOT HARBOUR_BUILD_FUZZ)
   harbour_add_subdirectories(fuzz)
