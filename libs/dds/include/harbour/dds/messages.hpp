@@ -38,6 +38,11 @@ HARBOUR_DDS_TOPIC(harbour_msg_Presence, "harbour_Presence", false);
 // that commanders never see it and the logger keeps it beside the feed's states.
 inline constexpr const char* truth_topic_name = "harbour_ShipStateTruth";
 
+// What a commander in shadow would command (docs/dashboard.md): the ShipCommand type on a topic
+// of its own, so that the plant never obeys it; the dashboard shows it beside the person's
+// command, and relays it as the real one when that commander is handed the boat.
+inline constexpr const char* shadow_command_topic_name = "harbour_ShipCommandShadow";
+
 // Copies s into a bounded IDL string field (char[N]). Throws std::length_error if it does not
 // fit (N−1 characters), rather than truncating a key silently.
 template <std::size_t N> void set_string(char (&field)[N], std::string_view s)

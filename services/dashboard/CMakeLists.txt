@@ -1,0 +1,12 @@
+# harbour-dashboard: HTTP + WebSocket server of the live page. All Boost.Beast code is in
+# src/http_server.cpp (slow to compile); the node and main never include it.
+find_package(Boost 1.74 REQUIRED)
+harbour_add_library(dashboard SOURCES src/http_server.cpp src/dashboard_node.cpp
+  DEPS harbour::dds harbour::node harbour::protocol harbour::dynamics harbour::common
+       spdlog::spdlog fmt::fmt Threads::Threads
+  PRIVATE_DEPS Boost::headers nlohmann_json::nlohmann_json)
+harbour_add_executable(harbour-dashboard SOURCES main.cpp DEPS harbour::dashboard harbour::node)
+# The page from the source tree until installed next to the binary (share/harbour/www).
+target_compile_definitions(harbour-dashboard PRIVATE
+  HARBOUR_DASHBOARD_SOURCE_WWW="${CMAKE_CURRENT_SOURCE_DIR}/www")
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/www DESTINATION share/harbour)

@@ -1,0 +1,65 @@
+#pragma once
+// harbour-dashboard's node (docs/dashboard.md): watches the runs on the DDS domain with the
+// monitor QoS (it never holds a writer back) and pushes them to the pages over WebSocket, at
+// most once per push period per vessel (the newest state wins); takes manual commands,
+// take-overs and run control from the pages. In manual mode it is the run's commander: it
+// publishes ShipCommand (COMMANDER_MANUAL) at a fixed rate with the latest slider values and
+// cuts the rpm to 0 when no manual message came for the dead-man time. In ann or pilot mode it
+// republishes the latest shadow command of that commander as the real one.
+
+#include "harbour/dashboard/http_server.hpp"
+#include "harbour/dds/waitset.hpp"
+#include "harbour/dynamics/ship.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace harbour::dashboard {
+
+struct dashboard_options {
+    int domain = 0; // DDS domain id
+    std::string name = "dashboard"; // Presence name and RunControl.commander of its runs
+    std::vector<std::string> vessels{"boat1"}; // announced to pages before any state is seen
+    dynamics::ship_params ship{}; // limits that manual commands are checked against
+    http_options http{};
+    double push_period_s = 0.05; // at most one state per vessel per period to each page (s)
+    double command_period_s = 0.1; // manual / relayed ShipCommand period (s)
+    double deadman_s = 1.0; // no manual message for this long: rpm 0, rudder held (s)
+    double time_limit_s = 600.0; // sim time limit of the runs it starts (s)
+};
+
+struct dashboard_counters {
+    std::uint64_t pages_opened = 0;
+    std::uint64_t messages_in = 0; // accepted page messages
+    std::uint64_t refused = 0; // page messages answered with an error
+    std::uint64_t states_in = 0;
+    std::uint64_t states_pushed = 0; // state messages broadcast (each goes to every page)
+    std::uint64_t commands_out = 0; // ShipCommands this node published
+    std::uint64_t deadman_trips = 0;
+    std::uint64_t runs_started = 0;
+};
+
+class dashboard_node {
+public:
+    // Joins the domain and starts serving HTTP. Throws dds::error, std::runtime_error (address).
+    explicit dashboard_node(dashboard_options options);
+    ~dashboard_node();
+    dashboard_node(const dashboard_node&) = delete;
+    dashboard_node& operator=(const dashboard_node&) = delete;
+
+    unsigned short http_port() const;
+    void run();
+    void stop();
+    // Registered with the shutdown signals (node::serve).
+    const dds::guard_condition& wake_guard() const;
+    dashboard_counters counters() const;
+    std::string summary() const;
+
+private:
+    struct impl;
+    std::unique_ptr<impl> impl_;
+};
+
+} // namespace harbour::dashboard

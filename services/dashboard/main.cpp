@@ -1,0 +1,98 @@
+// harbour-dashboard: the browser's view of the runs on the domain, and a person's hands on the
+// boat (docs/dashboard.md). HTTP + WebSocket on loopback unless told otherwise.
+
+#include "harbour/common/error.hpp"
+#include "harbour/dashboard/dashboard_node.hpp"
+#include "harbour/node/serve.hpp"
+#include "harbour/node/service_main.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+// The page's directory: $HARBOUR_SHARE_DIR/www, <exe_dir>/../share/harbour/www (installed), the
+// source tree this was built from. The first holding index.html wins.
+std::string find_www()
+{
+    namespace fs = std::filesystem;
+    std::vector<fs::path> tried;
+    if (const char* env = std::getenv("HARBOUR_SHARE_DIR"); env != nullptr && *env != '\0') {
+        tried.push_back(fs::path(env) / "www");
+    }
+    std::error_code ec;
+    const auto self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        tried.push_back(self.parent_path() / ".." / "share" / "harbour" / "www");
+    }
+    tried.emplace_back(HARBOUR_DASHBOARD_SOURCE_WWW);
+    std::string list;
+    for (const auto& dir : tried) {
+        if (fs::is_regular_file(dir / "index.html", ec)) {
+            return dir.lexically_normal().string();
+        }
+        list.append(" ").append(dir.lexically_normal().string());
+    }
+    throw harbour::common::input_error(
+        "cannot find the page (www/index.html); tried" + list + "; give --www DIR");
+}
+
+// "ADDR:PORT" → its parts; PORT 0..65535 (0: any free port).
+std::pair<std::string, unsigned short> parse_http(const std::string& spec)
+{
+    const auto colon = spec.rfind(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == spec.size()) {
+        throw harbour::common::input_error("--http: expected ADDR:PORT, got '" + spec + "'");
+    }
+    const std::string port = spec.substr(colon + 1);
+    if (port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos
+        || std::stoul(port) > 65535) {
+        throw harbour::common::input_error("--http: bad port '" + port + "'");
+    }
+    return {spec.substr(0, colon), static_cast<unsigned short>(std::stoul(port))};
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    return harbour::node::guarded_main("harbour-dashboard", [&] {
+        cxxopts::Options options("harbour-dashboard",
+            "Serves the live dashboard: the runs on the DDS domain pushed to the page over "
+            "WebSocket, manual control with a dead-man, take-over by the ANN or the pilot, run "
+            "start and stop.");
+        harbour::node::add_common_flags(options);
+        options.add_options()("http", "ADDR:PORT to serve on (port 0: any free one)",
+            cxxopts::value<std::string>()->default_value("127.0.0.1:8080"))("www",
+            "directory of the page (default: the installed one)",
+            cxxopts::value<std::string>()->default_value(""));
+        harbour::node::add_name_flag(options,
+            "dashboard name: its Presence and the RunControl.commander of the runs it starts",
+            "dashboard");
+        const auto parsed = harbour::node::parse_flags(options, argc, argv);
+        if (!parsed) {
+            return 0;
+        }
+        const auto& result = *parsed;
+        const auto flags = harbour::node::read_common_flags(result);
+        harbour::dashboard::dashboard_options opt;
+        opt.domain = flags.domain;
+        opt.name = harbour::node::read_name_flag(result);
+        if (!flags.vessel.empty()) {
+            opt.vessels = {flags.vessel};
+        }
+        opt.ship = harbour::node::load_ship(flags.config);
+        const auto [addr, port] = parse_http(result["http"].as<std::string>());
+        opt.http.address = addr;
+        opt.http.port = port;
+        opt.http.www_dir = result["www"].as<std::string>();
+        if (opt.http.www_dir.empty()) {
+            opt.http.www_dir = find_www();
+        } else if (!std::filesystem::is_directory(opt.http.www_dir)) {
+            throw harbour::common::input_error("--www: no directory " + opt.http.www_dir);
+        }
+        harbour::node::setup_logging(opt.name, flags.log_level);
+        return harbour::node::serve([&] { return harbour::dashboard::dashboard_node(opt); });
+    });
+}
