@@ -84,8 +84,8 @@ function start_feed() {
 let passed = 0, failed = 0;
 async function check(name, fn) {
   try {
-    await fn();
-    passed += 1; console.log('PASS ' + name);
+    const detail = await fn();
+    passed += 1; console.log('PASS ' + name + (typeof detail === 'string' ? ' (' + detail + ')' : ''));
   } catch (e) {
     failed += 1; console.log('FAIL ' + name + ': ' + (e && e.message ? e.message : e));
   }
@@ -152,6 +152,7 @@ async function main() {
     }, [b.px, b.py]);
     expect(pixel[3] === 255 && pixel[0] > 150 && pixel[2] < 120, 'no boat-coloured pixel at the boat: ' + pixel);
     expect(Number(await map.getAttribute('data-trail')) >= 20, 'trail too short');
+    return `x ${a.x} → ${b.x} m, screen (${a.px}, ${a.py}) → (${b.px}, ${b.py}) px`;
   });
 
   await check('take-over to manual is sent and manual commands stream at 10 Hz', async () => {
@@ -161,6 +162,7 @@ async function main() {
     await sleep(2000);
     const rate = (sent(0, 'manual').length - n0) / 2;
     expect(rate >= 8 && rate <= 13, `manual messages at ${rate} Hz, expected 10`);
+    return `${rate} Hz over 2 s`;
   });
 
   await check('dragging the rudder slider sends the dragged value', async () => {
@@ -175,6 +177,7 @@ async function main() {
       sent(0, 'manual').reverse().find((r) => Math.abs(r.msg.rudder - value_deg * deg) < 1e-9));
     expect(got.msg.vessel === 'boat1' && got.msg.rpm === Number(await page.locator('#rpm').inputValue()), 'rpm or vessel wrong');
     expect((await page.locator('#rudder-out').textContent()).includes(value_deg.toFixed(1)), 'label does not show the value');
+    return `slider ${value_deg}°, sent ${got.msg.rudder.toFixed(4)} rad`;
   });
 
   await check('keyboard arrows move the sliders', async () => {
@@ -243,6 +246,7 @@ async function main() {
       return n;
     });
     expect(coloured > 50, `only ${coloured} ANN-coloured pixels on the rpm plot`);
+    return `${coloured} ANN-coloured pixels`;
   });
 
   await check('docking status and a DOCKED event', async () => {
