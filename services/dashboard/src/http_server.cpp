@@ -5,19 +5,20 @@
 
 #include "harbour/dashboard/http_server.hpp"
 
-// Boost 1.74's asio/awaitable.hpp uses std::exchange without including <utility>.
+// Boost 1.74's asio/awaitable.hpp uses std::exchange without including <utility>: it comes first.
+// clang-format off
+#include <utility>
+// clang-format on
+
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/beast.hpp>
 #include <boost/beast/websocket.hpp>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <utility>
 
 namespace harbour::dashboard {
 
