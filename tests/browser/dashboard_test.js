@@ -293,6 +293,47 @@ async function main() {
     expect(!(await page.getByLabel('Follow the boat (F key)').isChecked()), 'fit left follow on');
   });
 
+  await check('dragging the map pans it and the wheel zooms about the pointer', async () => {
+    const map = page.locator('#map');
+    const box = await map.boundingBox();
+    const read = async () => ({px: Number(await map.getAttribute('data-berth-px')), py: Number(await map.getAttribute('data-berth-py')),
+      scale: Number(await map.getAttribute('data-scale'))});
+    const a = await read();
+    await page.mouse.move(box.x + 300, box.y + 300);
+    await page.mouse.down();
+    await page.mouse.move(box.x + 360, box.y + 340, {steps: 5});
+    await page.mouse.up();
+    await sleep(150);
+    const b = await read();
+    expect(Math.abs(b.px - a.px - 60) < 1 && Math.abs(b.py - a.py - 40) < 1, `berth moved (${a.px}, ${a.py}) → (${b.px}, ${b.py}) for a (60, 40) px drag`);
+    // Zooming in about the berth keeps the berth where it is on the screen.
+    await page.mouse.move(box.x + b.px, box.y + b.py);
+    await page.mouse.wheel(0, -300);
+    await until('wheel zoom', async () => (await read()).scale > b.scale * 1.3);
+    const c = await read();
+    expect(Math.abs(c.px - b.px) < 2 && Math.abs(c.py - b.py) < 2, `berth under the pointer moved (${b.px}, ${b.py}) → (${c.px}, ${c.py})`);
+    return `scale ${b.scale} → ${c.scale} px/m`;
+  });
+
+  await check('a tap on a touch screen sets a slider', async () => {
+    const tablet = await browser.newContext({viewport: {width: 820, height: 1180}, hasTouch: true});
+    try {
+      const tp = await tablet.newPage();
+      tp.on('pageerror', (e) => page_errors.push('tablet: ' + e));
+      await tp.goto(base);
+      await until('tablet connected', () => tp.locator('#conn').getAttribute('data-state').then((st) => st === 'open'));
+      const box = await tp.locator('#rpm').boundingBox();
+      await tp.touchscreen.tap(box.x + box.width * 0.75, box.y + box.height / 2);
+      const rpm = Number(await tp.locator('#rpm').inputValue());
+      expect(rpm > 1300 && rpm < 1700, `rpm ${rpm} after a tap at 75 % of the slider`);
+      expect((await tp.locator('#rpm-out').textContent()) === rpm + ' rpm', 'the label does not show the tapped rpm');
+      expect(box.height >= 30, `slider only ${box.height} px tall for a finger`);
+      return `rpm ${rpm}, slider ${box.height.toFixed(0)} px tall`;
+    } finally {
+      await tablet.close();
+    }
+  });
+
   if (shots) {
     fs.mkdirSync(shots, {recursive: true});
     await page.getByRole('button', {name: 'Fit boat and berth (0 key)'}).click();
