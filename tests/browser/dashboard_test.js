@@ -29,6 +29,8 @@ try {
 }
 
 const deg = Math.PI / 180;
+// A rudder limit below the slider's default ±35°, so the check can tell the page applied it.
+const ship_rudder_max_deg = 30;
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // ---------- the fake server ----------
@@ -58,7 +60,8 @@ server.on('upgrade', (req, socket, head) => {
         received.push({client: id, msg: {type: 'unparsable', text: String(data)}, at_ms: Date.now()});
       }
     });
-    ws.send(JSON.stringify({type: 'hello', vessels: ['boat1'], ship: {length_m: 9.45, beam_m: 2.5}}));
+    ws.send(JSON.stringify({type: 'hello', vessels: ['boat1'],
+      ship: {length_m: 9.45, beam_m: 2.5, rudder_max_rad: ship_rudder_max_deg * deg, rpm_min: 0, rpm_max: 2000}}));
     ws.send(JSON.stringify({type: 'goal', vessel: 'boat1', x: 75, y: 35, psi: 15 * deg, tolerance: 0.05}));
   });
 });
@@ -125,9 +128,12 @@ async function main() {
   });
   await page.goto(base);
 
-  await check('page connects and lists the vessel from hello', async () => {
+  await check('page connects, lists the vessel and takes the ship limits from hello', async () => {
     await until('connected', () => page.locator('#conn').getAttribute('data-state').then((s) => s === 'open'));
     await until('boat1 in the vessel menu', () => page.locator('#vessel option[value=boat1]').count());
+    const max = Number(await page.locator('#rudder').getAttribute('max'));
+    expect(max === ship_rudder_max_deg && Number(await page.locator('#rudder').getAttribute('min')) === -ship_rudder_max_deg,
+      `rudder slider to ${max}°, the ship's limit is ${ship_rudder_max_deg}°`);
   });
 
   start_feed();
@@ -172,7 +178,8 @@ async function main() {
     await page.mouse.move(box.x + box.width * 0.8, box.y + box.height / 2, {steps: 8});
     await page.mouse.up();
     const value_deg = Number(await page.locator('#rudder').inputValue());
-    expect(value_deg > 12 && value_deg < 30, `slider at ${value_deg}° after dragging to 80 %`);
+    // 80 % of a ±30° slider is +18°; the thumb's own width makes it a little less.
+    expect(value_deg > 10 && value_deg < 24, `slider at ${value_deg}° after dragging to 80 %`);
     const got = await until('a manual message with the dragged rudder', () =>
       sent(0, 'manual').reverse().find((r) => Math.abs(r.msg.rudder - value_deg * deg) < 1e-9));
     expect(got.msg.vessel === 'boat1' && got.msg.rpm === Number(await page.locator('#rpm').inputValue()), 'rpm or vessel wrong');
@@ -203,13 +210,24 @@ async function main() {
   await check("a second page's sliders follow the server's manual message", async () => {
     await until('page 2 connected', () => page2.locator('#conn').getAttribute('data-state').then((s) => s === 'open'));
     await until('page 2 knows boat1', () => page2.locator('#vessel option[value=boat1]').count());
-    broadcast({type: 'manual', vessel: 'boat1', rudder: 0.2, rpm: 800, active: true});
+    broadcast({type: 'manual', vessel: 'boat1', rudder: 0.2, rpm: 800, active: true, mode: 'manual'});
     await until('page 2 rudder at 0.2 rad', async () => Math.abs(Number(await page2.locator('#rudder').inputValue()) - 11.5) < 0.26);
     expect(Number(await page2.locator('#rpm').inputValue()) === 800, 'page 2 rpm not 800');
     expect(await page2.getByLabel('Manual control').isChecked(), 'page 2 does not show manual control');
     // Watching is not steering: page 2 sends no manual commands of its own.
     await sleep(400);
     expect(sent(1, 'manual').length === 0, 'page 2 echoed manual commands');
+    // Handing back to the ANN elsewhere shows on page 1 and stops its stream (else its next
+    // command would take the boat back).
+    broadcast({type: 'manual', vessel: 'boat1', rudder: 0.2, rpm: 0, active: false, mode: 'ann'});
+    await until('page 1 shows the ANN in command', () => page.getByLabel('Hand back to the ANN').isChecked());
+    await sleep(300);
+    const n = sent(0, 'manual').length;
+    await sleep(500);
+    expect(sent(0, 'manual').length === n, 'page 1 kept streaming after the hand-back');
+    // Page 1's person takes over again for the checks that follow.
+    await page.getByLabel('Manual control').check();
+    await until('page 1 streaming again', async () => sent(0, 'manual').length > n + 2);
   });
   // A page in the background gets no animation frames: bring the first one back to the front.
   await page.bringToFront();
@@ -253,6 +271,9 @@ async function main() {
     const dist = await page.locator('#st-dist').textContent();
     const expect_d = Math.hypot(boat.x - 75, boat.y - 35);
     expect(Math.abs(parseFloat(dist) - expect_d) < 2, `distance ${dist}, fake boat at ${expect_d.toFixed(1)} m`);
+    broadcast({type: 'event', vessel: 'boat1', run_id: 1, kind: 'STARTED', t: 0, reason: ''});
+    await sleep(200);
+    expect((await page.locator('#st-outcome').textContent()) === 'running', 'STARTED is not an outcome');
     broadcast({type: 'event', vessel: 'boat1', run_id: 1, kind: 'DOCKED', t: 61.5, reason: 'within tolerance'});
     await until('DOCKED shown', async () => (await page.locator('#st-outcome').getAttribute('data-kind')) === 'DOCKED');
   });

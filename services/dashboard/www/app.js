@@ -85,6 +85,7 @@ function handle(msg) {
     if (msg.ship && finite(msg.ship.length_m) && finite(msg.ship.beam_m)) {
       model.ship = {length_m: msg.ship.length_m, beam_m: msg.ship.beam_m};
     }
+    if (msg.ship) set_limits(msg.ship);
     if (Array.isArray(msg.vessels)) msg.vessels.forEach((n) => { if (typeof n === 'string') vessel_entry(n); });
     break;
   case 'state': {
@@ -110,7 +111,9 @@ function handle(msg) {
     break;
   }
   case 'event':
-    if (typeof msg.vessel === 'string') model.outcome.set(msg.vessel, msg);
+    // STARTED opens a run (no outcome yet); the others end it.
+    if (typeof msg.vessel !== 'string') return;
+    if (msg.kind === 'STARTED') model.outcome.delete(msg.vessel); else model.outcome.set(msg.vessel, msg);
     break;
   case 'goal':
     if (finite(msg.x) && finite(msg.y) && finite(msg.psi)) {
@@ -126,8 +129,13 @@ function handle(msg) {
       if (finite(msg.rpm)) ui.rpm.value = String(msg.rpm);
       show_slider_values();
     }
-    if (model.manual_active && model.mode !== 'manual') set_mode('manual', false);
-    if (!model.manual_active && model.mode === 'manual' && !model.steering) set_mode('ann', false);
+    // The server's mode says who commands; without it, active manual control implies manual.
+    {
+      const mode = ['manual', 'ann', 'pilot'].includes(msg.mode) ? msg.mode : model.manual_active ? 'manual' : null;
+      // Someone handed the boat back: stop streaming, or the next slider command would retake it.
+      if (mode && mode !== 'manual') model.steering = false;
+      if (mode && mode !== model.mode) set_mode(mode, false);
+    }
     ui.manual_state.textContent = msg.active ? 'Manual control active' : 'Manual control inactive';
     break;
   case 'error':
@@ -139,6 +147,24 @@ function handle(msg) {
 }
 
 // ---------- controls ----------
+// The ship's limits from hello: the sliders never offer what the server would refuse. The rudder
+// limit (rad) is rounded down to the slider's 0.5° step so that 0° stays on the scale.
+function set_limits(ship) {
+  if (finite(ship.rudder_max_rad) && ship.rudder_max_rad > 0) {
+    const m = Math.floor(ship.rudder_max_rad / deg * 2 + 1e-6) / 2;
+    ui.rudder.min = String(-m); ui.rudder.max = String(m);
+    const ticks = ui.rudder.parentElement.querySelectorAll('.ticks span');
+    ticks[0].textContent = '−' + m + '°'; ticks[2].textContent = '+' + m + '°';
+  }
+  if (finite(ship.rpm_min) && finite(ship.rpm_max) && ship.rpm_max > ship.rpm_min) {
+    ui.rpm.min = String(Math.ceil(ship.rpm_min / 10) * 10); ui.rpm.max = String(Math.floor(ship.rpm_max / 10) * 10);
+    const ticks = ui.rpm.parentElement.querySelectorAll('.ticks span');
+    ticks[0].textContent = ui.rpm.min; ticks[1].textContent = String((Number(ui.rpm.min) + Number(ui.rpm.max)) / 2);
+    ticks[2].textContent = ui.rpm.max + ' rpm';
+  }
+  show_slider_values();
+}
+
 function show_slider_values() {
   const r = Number(ui.rudder.value), n = Number(ui.rpm.value);
   ui.rudder_out.textContent = (r > 0 ? '+' : '') + r.toFixed(1) + '°';
