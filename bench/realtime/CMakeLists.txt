@@ -3,3 +3,5 @@
 # arrival of every ShipState stamped by a separate subscriber (docs/benchmarks.md).
 harbour_add_executable(harbour-bench-rt SOURCES rt_jitter.cpp
   DEPS harbour::client harbour::dds harbour::node harbour::protocol harbour::common)
+# The machine's own wake-up lateness from an absolute sleep, nothing else involved.
+harbour_add_executable(harbour-bench-sleep SOURCES sleep_jitter.cpp)
