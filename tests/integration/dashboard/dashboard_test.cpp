@@ -1,0 +1,247 @@
+// harbour-dashboard with the real plant on loopback: a WebSocket client plays the page, the
+// test's own DDS participant watches what reached the plant (states and commands on the
+// domain, not the page's messages). One DDS domain per case (200–201).
+
+#include "gps_tools.hpp"
+#include "harbour/dds/dds.hpp"
+#include "test_process.hpp"
+#include "ws_client.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace {
+
+using namespace std::chrono_literals;
+using json = nlohmann::json;
+namespace dds = harbour::dds;
+using harbour::test::ws_client;
+
+const harbour::test::suite_files suite(HARBOUR_TEST_OUT_DIR);
+
+constexpr double rad_per_deg = 0.017453292519943295;
+
+json parse(const std::string& s)
+{
+    return json::parse(s, nullptr, false);
+}
+
+std::function<bool(const std::string&)> of_type(const std::string& type)
+{
+    return [type](const std::string& s) {
+        const auto m = parse(s);
+        return m.is_object() && m.value("type", "") == type;
+    };
+}
+
+// A page directory of its own, so that the test does not depend on the real page.
+std::string test_www()
+{
+    const std::string dir = suite.path("www");
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir + "/index.html") << "<!doctype html><title>harbour test page</title>\n";
+    return dir;
+}
+
+// Connects once the server listens (it binds before it joins the run loop).
+std::unique_ptr<ws_client> connect(unsigned short port)
+{
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    for (;;) {
+        try {
+            return std::make_unique<ws_client>(port);
+        } catch (const std::exception&) {
+            if (std::chrono::steady_clock::now() > deadline) {
+                throw;
+            }
+            std::this_thread::sleep_for(50ms);
+        }
+    }
+}
+
+// The test's view of the domain.
+struct watcher {
+    dds::participant pp;
+    dds::topic<harbour_msg_ShipState> t_state{pp};
+    dds::topic<harbour_msg_ShipCommand> t_command{pp};
+    dds::reader<harbour_msg_ShipState> r_state{pp, t_state, dds::qos::state_stream()};
+    dds::reader<harbour_msg_ShipCommand> r_command{pp, t_command, dds::qos::state_stream()};
+    std::vector<harbour_msg_ShipState> states;
+    std::vector<harbour_msg_ShipCommand> commands;
+
+    explicit watcher(int domain)
+        : pp(domain)
+    {
+    }
+
+    void poll()
+    {
+        r_state.take(states);
+        r_command.take(commands);
+    }
+
+    // Polls for `d`.
+    void collect(std::chrono::milliseconds d)
+    {
+        const auto until = std::chrono::steady_clock::now() + d;
+        while (std::chrono::steady_clock::now() < until) {
+            poll();
+            std::this_thread::sleep_for(10ms);
+        }
+        poll();
+    }
+};
+
+std::size_t count_type(
+    const std::vector<std::string>& frames, std::size_t from, const std::string& type)
+{
+    std::size_t n = 0;
+    for (std::size_t i = from; i < frames.size(); ++i) {
+        n += of_type(type)(frames[i]) ? 1 : 0;
+    }
+    return n;
+}
+
+TEST(dashboard, page_steers_the_plant_with_dead_man_and_refuses_bad_input)
+{
+    constexpr int domain = 200;
+    const unsigned port = harbour::test::free_loopback_port();
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto dash = suite.start(HARBOUR_DASHBOARD_EXE, "dashboard", domain,
+        {"--http", "127.0.0.1:" + std::to_string(port), "--www", test_www()});
+    watcher w(domain);
+
+    auto page = connect(static_cast<unsigned short>(port));
+    const auto hello = page->wait_for(of_type("hello"), 5s);
+    ASSERT_TRUE(hello) << dash->output();
+    const auto h = parse(*hello);
+    EXPECT_EQ(h["vessels"], json::array({"boat1"}));
+    EXPECT_NEAR(h["ship"]["length_m"].get<double>(), 9.45, 1e-9);
+    EXPECT_GT(h["ship"]["beam_m"].get<double>(), 0.0);
+
+    auto second = connect(static_cast<unsigned short>(port));
+    ASSERT_TRUE(second->wait_for(of_type("hello"), 5s));
+
+    // Start: states flow to the page, at most 20 per second per vessel.
+    page->send(R"({"type":"start","vessel":"boat1","x":0,"y":0,"psi":0,"condition":"calm"})");
+    ASSERT_TRUE(page->wait_for(of_type("state"), 10s)) << dash->output() << plant->output();
+    const std::size_t from = page->received().size();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(3s);
+    const double span
+        = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t pushed = count_type(page->received(), from, "state");
+    const double rate = static_cast<double>(pushed) / span;
+    std::printf("state messages: %zu in %.2f s = %.1f Hz\n", pushed, span, rate);
+    EXPECT_LE(rate, 20.5);
+    EXPECT_GE(rate, 5.0); // the real-time plant's 10 Hz, coalesced to ≤ 20 Hz
+    const auto first_state = parse(*page->wait_for(of_type("state"), 1s, from));
+    for (const char* key :
+        {"run_id", "step", "t", "x", "y", "psi", "u", "v", "r", "valid", "source", "age_s"}) {
+        EXPECT_TRUE(first_state.contains(key)) << key;
+    }
+    EXPECT_EQ(first_state["source"], "simulation");
+
+    // Manual rudder 20°, 600 rpm, sent like a page's sliders (every 0.2 s) for 8 s: the plant's
+    // yaw rate grows, and the second page is told the server's command.
+    w.collect(200ms);
+    ASSERT_FALSE(w.states.empty());
+    const double r_before = w.states.back().r;
+    const double rudder = 20.0 * rad_per_deg;
+    const std::string manual
+        = json{{"type", "manual"}, {"vessel", "boat1"}, {"rudder", rudder}, {"rpm", 600}}.dump();
+    const std::size_t second_from = second->received().size();
+    for (int i = 0; i < 40; ++i) {
+        page->send(manual);
+        w.collect(200ms);
+    }
+    const double r_after = w.states.back().r;
+    std::printf("yaw rate before %.4f rad/s, after 8 s of rudder 20 deg at 600 rpm %.4f rad/s\n",
+        r_before, r_after);
+    // A positive rudder turns the bow to port: r < 0. From rest the boat is slow after 8 s, so
+    // the turn is still building (about −0.025 rad/s).
+    EXPECT_LT(r_after, r_before - 0.01);
+    const auto seen = second->wait_for(
+        [&](const std::string& s) {
+            const auto m = parse(s);
+            return of_type("manual")(s) && m.value("active", false)
+                && std::abs(m.value("rudder", 0.0) - rudder) < 1e-9
+                && std::abs(m.value("rpm", 0.0) - 600.0) < 1e-9;
+        },
+        2s, second_from);
+    EXPECT_TRUE(seen) << "the second page never saw the manual command";
+    bool manual_on_dds = false;
+    for (const auto& c : w.commands) {
+        manual_on_dds |= c.source == harbour_msg_COMMANDER_MANUAL && std::abs(c.rpm - 600.0) < 1e-9
+            && std::abs(c.rudder - rudder) < 1e-9;
+    }
+    EXPECT_TRUE(manual_on_dds);
+
+    // Dead-man: no manual message for 1 s → rpm 0 commanded on DDS, rudder held.
+    w.commands.clear();
+    w.collect(2000ms);
+    std::size_t zero_count = 0;
+    for (const auto& c : w.commands) {
+        if (c.source == harbour_msg_COMMANDER_MANUAL && c.rpm == 0.0) {
+            ++zero_count;
+            EXPECT_NEAR(c.rudder, rudder, 1e-9) << "the rudder is held";
+        }
+    }
+    std::printf("after letting go: %zu commands in 2 s, %zu of them rpm 0\n", w.commands.size(),
+        zero_count);
+    ASSERT_FALSE(w.commands.empty());
+    EXPECT_EQ(w.commands.back().rpm, 0.0);
+    EXPECT_GE(zero_count, 5u); // 10 Hz for the last second at least
+    EXPECT_TRUE(page->wait_for(
+        [](const std::string& s) {
+            const auto m = parse(s);
+            return of_type("manual")(s) && !m.value("active", true);
+        },
+        1s, from));
+    EXPECT_NE(dash->output().find("no manual input"), std::string::npos);
+
+    // Bad input: refused with an error to that page, counted, the server stays up.
+    std::size_t before = page->received().size();
+    int expected_refused = 0;
+    for (const std::string& bad :
+        {std::string(R"({"type":"manual","vessel":"boat1","rudder":NaN,"rpm":600})"),
+            std::string("{not json"),
+            std::string(R"({"type":"manual","vessel":"boat1","rudder":1.5,"rpm":600})"),
+            std::string(R"({"type":"manual","vessel":"boat1","rudder":0.1,"rpm":1e9})"),
+            std::string(R"({"type":"manual","vessel":"boat1","rudder":"x","rpm":600})"),
+            std::string(R"({"type":"fly"})"), std::string(R"([1,2])"),
+            R"({"type":"manual","vessel":"boat1","pad":")" + std::string(8192, 'a') + "\"}"}) {
+        page->send(bad);
+        ++expected_refused;
+        const auto err = page->wait_for(of_type("error"), 3s, before);
+        ASSERT_TRUE(err) << "no error for " << bad.substr(0, 80);
+        const auto e = parse(*err);
+        EXPECT_EQ(e["refused"].get<int>(), expected_refused) << e.dump();
+        std::printf("refused: %s\n", e["what"].get<std::string>().c_str());
+        before = page->received().size();
+    }
+    EXPECT_TRUE(page->open());
+    auto third = connect(static_cast<unsigned short>(port));
+    EXPECT_TRUE(third->wait_for(of_type("hello"), 5s)) << "the server no longer answers";
+    EXPECT_TRUE(page->wait_for(of_type("state"), 2s, before)) << "states stopped";
+
+    // Stop: the run ends STOPPED, seen by the page.
+    page->send(R"({"type":"stop","vessel":"boat1"})");
+    EXPECT_TRUE(page->wait_for(
+        [](const std::string& s) {
+            const auto m = parse(s);
+            return of_type("event")(s) && m.value("kind", "") == "STOPPED";
+        },
+        5s, before));
+
+    dash->signal(SIGTERM);
+    EXPECT_EQ(dash->wait_exit(5s), 0);
+    EXPECT_NE(dash->output().find("refused 8"), std::string::npos) << dash->output();
+}
+
+} // namespace
