@@ -195,7 +195,8 @@ function user_moved_slider() {
 ui.rudder.addEventListener('input', user_moved_slider);
 ui.rpm.addEventListener('input', user_moved_slider);
 for (const el of document.querySelectorAll('input[name=mode]')) {
-  el.addEventListener('change', () => { if (el.checked) set_mode(el.value, true); });
+  // click, not change: choosing the mode already shown (the server's) still takes over.
+  el.addEventListener('click', () => { if (el.checked) set_mode(el.value, true); });
 }
 ui.vessel.addEventListener('change', () => {
   model.selected = ui.vessel.value;
