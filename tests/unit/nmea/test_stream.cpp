@@ -78,7 +78,7 @@ TEST(NmeaStream, SplicedNoiseTooLongAndBinary)
 {
     const std::string bytes = "$GPGGA,1234,56" + hdt + "\r\n" // cut off by another sentence
         + "DEBUG: fix lost" + rot_line + "\r\n" // noise before a sentence
-        + std::string("\x00\x01\xff\xfe binary\x00", 14) + "\r\n" // binary noise
+        + std::string("\x00\x01\xff\xfe binary\x00", 13) + "\r\n" // binary noise
         + "$GPVTG," + std::string(200, '9') + "*00\r\n" // over-long
         + "$HEHDT,4" + std::string("\x00", 1) + ".0,T*2B\r\n" // NUL in a sentence
         + "$" + gll.substr(1, 20) + "!" + hdt.substr(1) + "\n" // '!' splices as well
