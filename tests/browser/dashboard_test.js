@@ -246,15 +246,20 @@ async function main() {
   });
 
   await check('the command time series fill from command messages', async () => {
+    const plot = page.locator('#plot-rudder');
+    // A new run starts the plots afresh, its clock from 0: run 0's sample goes.
+    broadcast({type: 'command', vessel: 'boat1', run_id: 0, rudder: 0, rpm: 300, source: 'manual', shadow: false, t: 50});
+    broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: 0, rpm: 300, source: 'ann', shadow: true, t: 0.1});
+    await until('run 1 alone in the plots', async () =>
+      (await plot.getAttribute('data-samples-ann')) === '1' && (await plot.getAttribute('data-samples-manual')) === '0');
     for (let k = 0; k < 40; k += 1) {
       const t = boat.t + k * 0.1;
       broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: 0.2, rpm: 800, source: 'manual', shadow: false, t});
       broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: 0.25 * Math.sin(t), rpm: 600, source: 'ann', shadow: true, t});
       broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: -0.1, rpm: 500, source: 'pilot', shadow: true, t});
     }
-    const plot = page.locator('#plot-rudder');
-    await until('40 samples of each source', async () =>
-      (await plot.getAttribute('data-samples-manual')) === '40' && (await plot.getAttribute('data-samples-ann')) === '40' &&
+    await until('40 samples of each source (and the ANN\'s first)', async () =>
+      (await plot.getAttribute('data-samples-manual')) === '40' && (await plot.getAttribute('data-samples-ann')) === '41' &&
       (await plot.getAttribute('data-samples-pilot')) === '40');
     // Something is drawn in the ANN's colour, not just counted.
     const coloured = await page.evaluate(() => {
@@ -264,6 +269,7 @@ async function main() {
       return n;
     });
     expect(coloured > 50, `only ${coloured} ANN-coloured pixels on the rpm plot`);
+
     return `${coloured} ANN-coloured pixels`;
   });
 

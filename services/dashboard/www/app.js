@@ -33,6 +33,7 @@ const model = {
   selected: null,
   outcome: new Map(), // vessel → event
   series: {manual: [], ann: [], pilot: []}, // {t s, rudder rad, rpm}
+  series_run: null, // run_id the series belong to
   mode: 'ann',
   manual_active: false,
   // This page steers only after its own person took over or moved a slider in manual; a page that
@@ -101,9 +102,12 @@ function handle(msg) {
     if (msg.vessel !== model.selected || !finite(msg.t)) return;
     const s = model.series[msg.source];
     if (!s) return;
+    // A new run restarts the clock: its plots start empty.
+    if (msg.run_id !== model.series_run) {
+      for (const a of Object.values(model.series)) a.length = 0;
+      model.series_run = msg.run_id;
+    }
     s.push({t: msg.t, rudder: finite(msg.rudder) ? msg.rudder : NaN, rpm: finite(msg.rpm) ? msg.rpm : NaN});
-    // A new run restarts its clock: drop what lies ahead of the newest sample.
-    while (s.length > 1 && s[0].t > msg.t) s.shift();
     const newest = Math.max(...Object.values(model.series).map((a) => a.length ? a[a.length - 1].t : -Infinity));
     for (const a of Object.values(model.series)) {
       while (a.length && (a[0].t < newest - series_window_s || a[0].t > newest)) a.shift();
