@@ -377,6 +377,22 @@ async function main() {
     await page.bringToFront();
   }
 
+  await check('malformed server messages are ignored without a script error', async () => {
+    if (feed) { clearInterval(feed); feed = null; }
+    await sleep(200);
+    const x0 = await page.locator('#map').getAttribute('data-boat-x');
+    for (const ws of clients) {
+      if (ws.readyState !== 1) continue;
+      for (const text of ['not json', '[1,2]', 'null', '{"type":"state","vessel":"boat1","x":null,"y":1,"psi":0}',
+        '{"type":"state","vessel":"boat1","x":"1e9","y":1,"psi":0}', '{"type":"hello","vessels":"boat1","ship":7}',
+        '{"type":"command","vessel":"boat1","source":"ann","t":"x"}', '{"type":"manual","vessel":"boat1","rudder":"a"}',
+        '{"type":"goal","x":1}', '{"type":"unknown"}', '{"type":"error","what":5}']) ws.send(text);
+    }
+    await sleep(300);
+    expect((await page.locator('#map').getAttribute('data-boat-x')) === x0, 'a malformed state moved the boat');
+    expect(page_errors.length === 0, 'page errors: ' + page_errors.join('; '));
+  });
+
   await check('no page errors and no fetches from elsewhere', async () => {
     expect(page_errors.length === 0, 'page errors: ' + page_errors.join('; '));
     expect(foreign.length === 0, 'foreign requests: ' + foreign.join(', '));
