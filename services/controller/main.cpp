@@ -27,6 +27,9 @@ int main(int argc, char** argv)
             "commander name: origin of its RunEvents, matched against RunControl.commander",
             "controller");
         harbour::node::add_dispatch_flag(options);
+        options.add_options()("shadow",
+            "answer every run's states on the shadow topic only: never obeyed by the plant, no "
+            "RunEvents (the dashboard's prediction view)");
         const auto parsed = harbour::node::parse_flags(options, argc, argv);
         if (!parsed) {
             return 0;
@@ -39,6 +42,7 @@ int main(int argc, char** argv)
         opt.commander.name = harbour::node::read_name_flag(result);
         opt.commander.listener_dispatch = harbour::node::read_dispatch_listener(result);
         opt.commander.stale_after_s = harbour::node::read_stale_after(result);
+        opt.commander.shadow = result.count("shadow") > 0;
         // The limits come from the ship file, so the network is never obeyed beyond what the
         // plant (or the boat) would apply.
         opt.policy.lim = harbour::node::load_ship(flags.config).lim;

@@ -18,6 +18,9 @@ int main(int argc, char** argv)
             "commander name: origin of its RunEvents, matched against RunControl.commander",
             "pilot");
         harbour::node::add_dispatch_flag(options);
+        options.add_options()("shadow",
+            "answer every run's states on the shadow topic only: never obeyed by the plant, no "
+            "RunEvents (the dashboard's prediction view)");
         harbour::node::add_stale_after_flag(options);
         const auto parsed = harbour::node::parse_flags(options, argc, argv);
         if (!parsed) {
@@ -35,6 +38,7 @@ int main(int argc, char** argv)
         opt.source = harbour::commander::command_source::pilot;
         opt.listener_dispatch = harbour::node::read_dispatch_listener(result);
         opt.stale_after_s = harbour::node::read_stale_after(result);
+        opt.shadow = result.count("shadow") > 0;
         harbour::node::setup_logging(opt.name, flags.log_level);
 
         const harbour::guidance::pilot_gains gains;

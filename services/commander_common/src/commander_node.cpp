@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <variant>
 #include <vector>
 
 namespace harbour::commander {
@@ -67,7 +68,9 @@ struct commander_node::impl {
         , pol(std::move(p))
         , n(opt.domain)
         , t_state(n.pp())
-        , t_command(n.pp())
+        , t_command(n.pp(),
+              opt.shadow ? dds::shadow_command_topic_name
+                         : dds::topic_traits<harbour_msg_ShipCommand>::name)
         , t_goal(n.pp())
         , t_control(n.pp())
         , t_event(n.pp())
@@ -79,15 +82,19 @@ struct commander_node::impl {
         , c_state(r_state)
         , c_goal(r_goal)
         , c_control(r_control)
-        , presence(n, opt.name, protocol::role_bit(protocol::role::commander), opt.vessel)
+        , presence(n, opt.name,
+              protocol::role_bit(opt.shadow ? protocol::role::monitor : protocol::role::commander),
+              opt.vessel)
         , side(settings_of(opt), pol.get())
     {
         out.n = &n;
         out.command = &w_command;
         out.event = &w_event;
         presence.add(ep::state_reader, r_state);
-        presence.add(ep::command_writer, w_command);
-        presence.add(ep::event_writer, w_event);
+        if (!opt.shadow) {
+            presence.add(ep::command_writer, w_command);
+            presence.add(ep::event_writer, w_event);
+        }
         n.on_trigger(c_control, [this] { take_controls(); });
         n.on_trigger(c_goal, [this] { take_goals(); });
         if (opt.listener_dispatch) {
@@ -99,12 +106,31 @@ struct commander_node::impl {
 
     ~impl() { n.close(); }
 
-    void flush() { out.flush(acts); }
+    void flush()
+    {
+        if (opt.shadow && !acts.empty()) {
+            // A shadow never ends a run: its DOCKED and FAULT stay in its log.
+            protocol::actions kept;
+            for (const auto& a : acts.list()) {
+                if (!std::holds_alternative<protocol::run_event>(a)) {
+                    kept.push(a);
+                }
+            }
+            acts.clear();
+            out.flush(kept);
+            return;
+        }
+        out.flush(acts);
+    }
 
     void take_controls()
     {
         r_control.take_each([&](const harbour_msg_RunControl& m, const dds_sample_info_t&) {
-            side.on_control(node::to_domain(m), acts);
+            auto rc = node::to_domain(m);
+            if (opt.shadow) {
+                rc.commander.clear(); // every run is answered in shadow
+            }
+            side.on_control(rc, acts);
         });
         flush();
     }
@@ -179,7 +205,8 @@ node::presence_link& commander_node::presence()
 void commander_node::run()
 {
     auto& m = *impl_;
-    spdlog::info("commander '{}' on domain {}, serving {}, {} dispatch", m.opt.name, m.opt.domain,
+    spdlog::info("commander '{}'{} on domain {}, serving {}, {} dispatch", m.opt.name,
+        m.opt.shadow ? " in shadow" : "", m.opt.domain,
         m.opt.vessel.empty() ? std::string("every vessel") : "'" + m.opt.vessel + "'",
         m.opt.listener_dispatch ? "listener" : "waitset");
     m.presence.start();

@@ -2,7 +2,9 @@
 // test's own DDS participant watches what reached the plant (states and commands on the
 // domain, not the page's messages). One DDS domain per case (200–201).
 
+#include "constant_model.hpp"
 #include "gps_tools.hpp"
+#include "harbour/ann/model.hpp"
 #include "harbour/dds/dds.hpp"
 #include "test_process.hpp"
 #include "ws_client.hpp"
@@ -242,6 +244,80 @@ TEST(dashboard, page_steers_the_plant_with_dead_man_and_refuses_bad_input)
     dash->signal(SIGTERM);
     EXPECT_EQ(dash->wait_exit(5s), 0);
     EXPECT_NE(dash->output().find("refused 8"), std::string::npos) << dash->output();
+}
+
+// harbour-controller --shadow: its commands go to the shadow topic (and to the page, shadow:
+// true), the plant ignores them; handed the boat ("ann"), the dashboard relays them as the real
+// ShipCommand and the plant obeys.
+TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
+{
+    constexpr int domain = 201;
+    const unsigned port = harbour::test::free_loopback_port();
+    const std::string model = suite.path("constant.json");
+    constexpr double ann_rudder = 0.2; // rad
+    constexpr double ann_rpm = 900.0; // rev/min
+    harbour::ann::save_model(harbour::test::constant_model(ann_rudder, ann_rpm), model);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
+    auto controller
+        = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model, "--shadow"});
+    auto dash = suite.start(HARBOUR_DASHBOARD_EXE, "dashboard", domain,
+        {"--http", "127.0.0.1:" + std::to_string(port), "--www", test_www()});
+    watcher w(domain);
+    dds::topic<harbour_msg_ShipCommand> t_shadow(w.pp, dds::shadow_command_topic_name);
+    dds::reader<harbour_msg_ShipCommand> r_shadow(w.pp, t_shadow, dds::qos::state_stream());
+    dds::topic<harbour_msg_RunEvent> t_event(w.pp);
+    dds::reader<harbour_msg_RunEvent> r_event(w.pp, t_event, dds::qos::events());
+
+    auto page = connect(static_cast<unsigned short>(port));
+    ASSERT_TRUE(page->wait_for(of_type("hello"), 5s)) << dash->output();
+    ASSERT_TRUE(controller->wait_output("in shadow", 10s)) << controller->output();
+    page->send(R"({"type":"start","vessel":"boat1","x":0,"y":0,"psi":0,"condition":"calm"})");
+    ASSERT_TRUE(page->wait_for(of_type("state"), 10s)) << dash->output() << plant->output();
+
+    // Manual mode, sliders untouched: the dashboard commands rpm 0; the shadow says 900 rpm.
+    w.collect(3s);
+    std::vector<harbour_msg_ShipCommand> shadow;
+    r_shadow.take(shadow);
+    ASSERT_FALSE(shadow.empty()) << controller->output();
+    for (const auto& c : shadow) {
+        EXPECT_EQ(c.source, harbour_msg_COMMANDER_ANN);
+        EXPECT_NEAR(c.rudder, ann_rudder, 1e-9);
+        EXPECT_NEAR(c.rpm, ann_rpm, 1e-6);
+    }
+    for (const auto& c : w.commands) {
+        EXPECT_NE(c.source, harbour_msg_COMMANDER_ANN) << "a shadow command on ShipCommand";
+    }
+    ASSERT_FALSE(w.states.empty());
+    const double u_ignored = w.states.back().u;
+    std::printf("shadow commands in 3 s: %zu; surge with the shadow ignored %.4f m/s\n",
+        shadow.size(), u_ignored);
+    EXPECT_LT(std::abs(u_ignored), 1e-6) << "the plant obeyed the shadow";
+    EXPECT_TRUE(page->wait_for(
+        [](const std::string& s) {
+            const auto m = parse(s);
+            return of_type("command")(s) && m.value("shadow", false)
+                && m.value("source", "") == "ann";
+        },
+        2s));
+    std::vector<harbour_msg_RunEvent> events;
+    r_event.take(events);
+    for (const auto& e : events) {
+        EXPECT_STRNE(e.origin, "controller") << "a shadow raised " << e.reason;
+    }
+
+    // Handed to the ANN: the dashboard relays the shadow command, the plant speeds up.
+    page->send(R"({"type":"takeover","vessel":"boat1","mode":"ann"})");
+    w.commands.clear();
+    w.collect(4s);
+    std::size_t relayed = 0;
+    for (const auto& c : w.commands) {
+        relayed += c.source == harbour_msg_COMMANDER_ANN && std::abs(c.rpm - ann_rpm) < 1e-6;
+    }
+    const double u_obeyed = w.states.back().u;
+    std::printf("relayed ANN commands in 4 s: %zu; surge %.3f m/s\n", relayed, u_obeyed);
+    EXPECT_GE(relayed, 20u);
+    EXPECT_GT(u_obeyed, 0.1); // from rest: about 0.29 m/s after 4 s at 900 rpm
+    page->send(R"({"type":"stop","vessel":"boat1"})");
 }
 
 } // namespace
