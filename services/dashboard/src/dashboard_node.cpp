@@ -25,6 +25,8 @@ using json = nlohmann::json;
 constexpr double rad_per_deg = 0.017453292519943295;
 // The node's timer period: states are pushed and commands published on this grid (s).
 constexpr auto tick = std::chrono::milliseconds(10);
+// How long the stream readers' conditions rest after each take (s): a quarter of the push period.
+constexpr auto batch = std::chrono::milliseconds(12);
 
 const char* source_name(harbour_msg_StateSource s)
 {
@@ -175,9 +177,21 @@ struct dashboard_node::impl {
         for (const auto& v : opt.vessels) {
             vessels[v];
         }
-        n.on_trigger(c_state, [this] { take_states(); });
-        n.on_trigger(c_command, [this] { take_commands(); });
-        n.on_trigger(c_shadow, [this] { take_shadows(); });
+        // The streams are taken in batches, at most every batch period: a lockstep run's
+        // thousands of samples a second would otherwise wake this process as often and take
+        // CPU from the plant and its commander. The monitor readers keep the newest 8 per vessel.
+        n.on_trigger(c_state, [this] {
+            take_states();
+            n.pause(c_state, clock::now() + batch);
+        });
+        n.on_trigger(c_command, [this] {
+            take_commands();
+            n.pause(c_command, clock::now() + batch);
+        });
+        n.on_trigger(c_shadow, [this] {
+            take_shadows();
+            n.pause(c_shadow, clock::now() + batch);
+        });
         n.on_trigger(c_event, [this] { take_events(); });
         n.on_trigger(c_goal, [this] { take_goals(); });
         n.on_trigger(c_control, [this] { take_controls(); });

@@ -2,6 +2,7 @@
 // test's own DDS participant watches what reached the plant (states and commands on the
 // domain, not the page's messages). One DDS domain per case (200–201).
 
+#include "cli_harness.hpp"
 #include "constant_model.hpp"
 #include "gps_tools.hpp"
 #include "harbour/ann/model.hpp"
@@ -318,6 +319,63 @@ TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
     EXPECT_GE(relayed, 20u);
     EXPECT_GT(u_obeyed, 0.1); // from rest: about 0.29 m/s after 4 s at 900 rpm
     page->send(R"({"type":"stop","vessel":"boat1"})");
+}
+
+// A lockstep run steps as fast as plant and pilot answer; the page still gets at most 20 states a
+// second, and the run is not held back by the dashboard (the same docking with and without it).
+TEST(dashboard, lockstep_run_is_coalesced_to_20_hz_and_not_slowed)
+{
+    constexpr int domain = 202;
+    const unsigned port = harbour::test::free_loopback_port();
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain);
+    harbour::test::cli_harness h(domain);
+    // Five dockings from headings −30°..30°, one after the other: wall time and steps.
+    const auto dock_five = [&](std::uint32_t first_run) {
+        double wall = 0.0;
+        long long steps = 0;
+        for (std::uint32_t i = 0; i < 5; ++i) {
+            harbour::test::run_spec r;
+            r.run_id = first_run + i;
+            r.heading_deg = -30.0 + 15.0 * i;
+            const auto t0 = std::chrono::steady_clock::now();
+            h.start(r);
+            const auto e = h.wait_terminal("boat1", r.run_id, 60s);
+            wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            EXPECT_TRUE(e && e->kind == harbour_msg_EVENT_DOCKED) << plant->output();
+            steps += e ? e->step : 0;
+        }
+        return std::pair{wall, steps};
+    };
+    const auto [alone_s, alone_steps] = dock_five(1);
+
+    auto dash = suite.start(HARBOUR_DASHBOARD_EXE, "dashboard", domain,
+        {"--http", "127.0.0.1:" + std::to_string(port), "--www", test_www()});
+    auto page = connect(static_cast<unsigned short>(port));
+    ASSERT_TRUE(page->wait_for(of_type("hello"), 5s)) << dash->output();
+    const std::size_t from = page->received().size();
+    const auto t_watch = std::chrono::steady_clock::now();
+    const auto [watched_s, watched_steps] = dock_five(6);
+    std::this_thread::sleep_for(200ms); // the last coalesced state
+    const double window
+        = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_watch).count();
+    const auto frames = page->received();
+    std::size_t states = 0;
+    for (std::size_t i = from; i < frames.size(); ++i) {
+        const auto m = parse(frames[i]);
+        states += of_type("state")(frames[i]) && m.value("run_id", 0) >= 6 ? 1 : 0;
+    }
+    std::printf("lockstep dockings: %lld steps in %.3f s alone, %lld steps in %.3f s watched "
+                "(%+.1f %%); page got %zu states in %.3f s (%.1f Hz)\n",
+        alone_steps, alone_s, watched_steps, watched_s, 100.0 * (watched_s / alone_s - 1.0), states,
+        window, static_cast<double>(states) / window);
+    EXPECT_EQ(watched_steps, alone_steps);
+    EXPECT_GT(static_cast<double>(watched_steps), 20.0 * watched_s)
+        << "the runs were not faster than the push rate";
+    EXPECT_LE(static_cast<double>(states), 20.0 * window + 1.0);
+    EXPECT_GE(states, 5u);
+    // Timing on a shared machine is noisy: only a gross slow-down fails here.
+    EXPECT_LT(watched_s, 2.0 * alone_s + 0.5);
 }
 
 } // namespace
