@@ -261,6 +261,7 @@ TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
     auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain);
     auto controller
         = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", model, "--shadow"});
+    auto pilot = suite.start(HARBOUR_PILOT_EXE, "pilot", domain, {"--shadow"});
     auto dash = suite.start(HARBOUR_DASHBOARD_EXE, "dashboard", domain,
         {"--http", "127.0.0.1:" + std::to_string(port), "--www", test_www()});
     watcher w(domain);
@@ -272,6 +273,7 @@ TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
     auto page = connect(static_cast<unsigned short>(port));
     ASSERT_TRUE(page->wait_for(of_type("hello"), 5s)) << dash->output();
     ASSERT_TRUE(controller->wait_output("in shadow", 10s)) << controller->output();
+    ASSERT_TRUE(pilot->wait_output("in shadow", 10s)) << pilot->output();
     page->send(R"({"type":"start","vessel":"boat1","x":0,"y":0,"psi":0,"condition":"calm"})");
     ASSERT_TRUE(page->wait_for(of_type("state"), 10s)) << dash->output() << plant->output();
 
@@ -280,13 +282,19 @@ TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
     std::vector<harbour_msg_ShipCommand> shadow;
     r_shadow.take(shadow);
     ASSERT_FALSE(shadow.empty()) << controller->output();
+    std::size_t from_pilot = 0;
     for (const auto& c : shadow) {
+        if (c.source == harbour_msg_COMMANDER_PILOT) {
+            ++from_pilot;
+            continue;
+        }
         EXPECT_EQ(c.source, harbour_msg_COMMANDER_ANN);
         EXPECT_NEAR(c.rudder, ann_rudder, 1e-9);
         EXPECT_NEAR(c.rpm, ann_rpm, 1e-6);
     }
+    EXPECT_GT(from_pilot, 10u) << pilot->output();
     for (const auto& c : w.commands) {
-        EXPECT_NE(c.source, harbour_msg_COMMANDER_ANN) << "a shadow command on ShipCommand";
+        EXPECT_EQ(c.source, harbour_msg_COMMANDER_MANUAL) << "a shadow command on ShipCommand";
     }
     ASSERT_FALSE(w.states.empty());
     const double u_ignored = w.states.back().u;
@@ -304,6 +312,7 @@ TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
     r_event.take(events);
     for (const auto& e : events) {
         EXPECT_STRNE(e.origin, "controller") << "a shadow raised " << e.reason;
+        EXPECT_STRNE(e.origin, "pilot") << "a shadow raised " << e.reason;
     }
 
     // Handed to the ANN: the dashboard relays the shadow command, the plant speeds up.
@@ -318,6 +327,19 @@ TEST(dashboard, shadow_controller_is_shown_not_obeyed_until_handed_the_boat)
     std::printf("relayed ANN commands in 4 s: %zu; surge %.3f m/s\n", relayed, u_obeyed);
     EXPECT_GE(relayed, 20u);
     EXPECT_GT(u_obeyed, 0.1); // from rest: about 0.29 m/s after 4 s at 900 rpm
+
+    // Handed to the pilot: its shadow commands become the real ones, the ANN's no longer.
+    page->send(R"({"type":"takeover","vessel":"boat1","mode":"pilot"})");
+    w.collect(500ms);
+    w.commands.clear();
+    w.collect(2s);
+    std::size_t by_pilot = 0;
+    for (const auto& c : w.commands) {
+        by_pilot += c.source == harbour_msg_COMMANDER_PILOT ? 1 : 0;
+        EXPECT_NE(c.source, harbour_msg_COMMANDER_ANN) << "the ANN still commands";
+    }
+    std::printf("relayed pilot commands in 2 s: %zu\n", by_pilot);
+    EXPECT_GE(by_pilot, 10u);
     page->send(R"({"type":"stop","vessel":"boat1"})");
 }
 
