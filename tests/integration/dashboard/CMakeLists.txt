@@ -3,7 +3,7 @@
 # participant checks what reached the plant. Children always reaped.
 find_package(Boost 1.74 REQUIRED)
 harbour_add_test(dashboard_test SOURCES dashboard_test.cpp ws_client.cpp
-  DEPS harbour::dds harbour::ann harbour::test_common Boost::headers nlohmann_json::nlohmann_json
+  DEPS harbour::dds harbour::ann harbour::dynamics harbour::test_common Boost::headers nlohmann_json::nlohmann_json
        Threads::Threads
   ENVIRONMENT CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG} TIMEOUT 180)
 add_dependencies(dashboard_test harbour-plant harbour-pilot harbour-dashboard harbour-controller)

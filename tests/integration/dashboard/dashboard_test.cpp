@@ -7,6 +7,7 @@
 #include "gps_tools.hpp"
 #include "harbour/ann/model.hpp"
 #include "harbour/dds/dds.hpp"
+#include "harbour/dynamics/model.hpp"
 #include "test_process.hpp"
 #include "ws_client.hpp"
 
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
 
 namespace {
@@ -159,16 +161,44 @@ TEST(dashboard, page_steers_the_plant_with_dead_man_and_refuses_bad_input)
     const std::string manual
         = json{{"type", "manual"}, {"vessel", "boat1"}, {"rudder", rudder}, {"rpm", 600}}.dump();
     const std::size_t second_from = second->received().size();
-    for (int i = 0; i < 40; ++i) {
+    for (int i = 0; i < 150; ++i) {
         page->send(manual);
         w.collect(200ms);
     }
     const double r_after = w.states.back().r;
-    std::printf("yaw rate before %.4f rad/s, after 8 s of rudder 20 deg at 600 rpm %.4f rad/s\n",
+    std::printf("yaw rate before %.4f rad/s, after 30 s of rudder 20 deg at 600 rpm %.4f rad/s\n",
         r_before, r_after);
-    // A positive rudder turns the bow to port: r < 0. From rest the boat is slow after 8 s, so
-    // the turn is still building (about −0.025 rad/s).
+    // A positive rudder turns the bow to port: r < 0.
     EXPECT_LT(r_after, r_before - 0.01);
+    // The same command integrated here from the step the plant first applied it (the boat was at
+    // rest before, rpm 0): the plant's yaw rate at the last state within 2 %.
+    {
+        const auto run = w.states.back().run_id;
+        std::map<long long, harbour_msg_ShipState> by_step;
+        for (const auto& st : w.states) {
+            if (st.run_id == run) {
+                by_step[st.step] = st;
+            }
+        }
+        long long k0 = -1;
+        for (const auto& [k, st] : by_step) {
+            if (st.u > 0.0) {
+                k0 = k - 1; // state k moved: the command was applied over [k−1, k]
+                break;
+            }
+        }
+        ASSERT_GE(k0, 0);
+        const auto& last = by_step.rbegin()->second;
+        harbour::dynamics::plant_model model{harbour::dynamics::ship_params{}};
+        harbour::dynamics::state s{};
+        for (long long k = k0; k < last.step; ++k) {
+            s = model.step(s, {rudder, 600.0}, {}, 0.1, 10);
+        }
+        std::printf("yaw rate after %.1f s of the manual command: plant %.5f rad/s, the model "
+                    "alone %.5f rad/s (%+.2f %%)\n",
+            0.1 * static_cast<double>(last.step - k0), last.r, s.r, 100.0 * (last.r / s.r - 1.0));
+        EXPECT_NEAR(last.r, s.r, 0.02 * std::abs(s.r));
+    }
     const auto seen = second->wait_for(
         [&](const std::string& s) {
             const auto m = parse(s);
