@@ -66,7 +66,9 @@ int main(int argc, char** argv)
         options.add_options()("http", "ADDR:PORT to serve on (port 0: any free one)",
             cxxopts::value<std::string>()->default_value("127.0.0.1:8080"))("www",
             "directory of the page (default: the installed one)",
-            cxxopts::value<std::string>()->default_value(""));
+            cxxopts::value<std::string>()->default_value(""))("watch-commands",
+            "also show every commander's ShipCommands (costs a lockstep run about a quarter of "
+            "its speed; without it: the dashboard's own and the shadows')");
         harbour::node::add_name_flag(options,
             "dashboard name: its Presence and the RunControl.commander of the runs it starts",
             "dashboard");
@@ -83,6 +85,7 @@ int main(int argc, char** argv)
             opt.vessels = {flags.vessel};
         }
         opt.ship = harbour::node::load_ship(flags.config);
+        opt.watch_commands = result.count("watch-commands") > 0;
         const auto [addr, port] = parse_http(result["http"].as<std::string>());
         opt.http.address = addr;
         opt.http.port = port;

@@ -111,7 +111,7 @@ struct dashboard_node::impl {
     dds::topic<harbour_msg_DockingGoal> t_goal;
     dds::topic<harbour_msg_RunControl> t_control;
     dds::reader<harbour_msg_ShipState> r_state;
-    dds::reader<harbour_msg_ShipCommand> r_command;
+    std::optional<dds::reader<harbour_msg_ShipCommand>> r_command; // --watch-commands only
     dds::reader<harbour_msg_ShipCommand> r_shadow;
     dds::reader<harbour_msg_RunEvent> r_event;
     dds::reader<harbour_msg_DockingGoal> r_goal;
@@ -119,7 +119,8 @@ struct dashboard_node::impl {
     dds::writer<harbour_msg_ShipCommand> w_command;
     dds::writer<harbour_msg_DockingGoal> w_goal;
     dds::writer<harbour_msg_RunControl> w_control;
-    dds::read_condition c_state, c_command, c_shadow, c_event, c_goal, c_control;
+    dds::read_condition c_state, c_shadow, c_event, c_goal, c_control;
+    std::optional<dds::read_condition> c_command;
     node::presence_link presence;
     std::unique_ptr<http_server> http;
     dashboard_counters count;
@@ -157,7 +158,6 @@ struct dashboard_node::impl {
         , t_goal(n.pp())
         , t_control(n.pp())
         , r_state(n.pp(), t_state, dds::qos::monitor())
-        , r_command(n.pp(), t_command, dds::qos::monitor())
         , r_shadow(n.pp(), t_shadow, dds::qos::monitor())
         , r_event(n.pp(), t_event, dds::qos::events())
         , r_goal(n.pp(), t_goal, dds::qos::latched())
@@ -166,7 +166,6 @@ struct dashboard_node::impl {
         , w_goal(n.pp(), t_goal, dds::qos::latched())
         , w_control(n.pp(), t_control, dds::qos::latched())
         , c_state(r_state)
-        , c_command(r_command)
         , c_shadow(r_shadow)
         , c_event(r_event)
         , c_goal(r_goal)
@@ -184,10 +183,14 @@ struct dashboard_node::impl {
             take_states();
             n.pause(c_state, clock::now() + batch);
         });
-        n.on_trigger(c_command, [this] {
-            take_commands();
-            n.pause(c_command, clock::now() + batch);
-        });
+        if (opt.watch_commands) {
+            r_command.emplace(n.pp(), t_command, dds::qos::monitor());
+            c_command.emplace(*r_command);
+            n.on_trigger(*c_command, [this] {
+                take_commands();
+                n.pause(*c_command, clock::now() + batch);
+            });
+        }
         n.on_trigger(c_shadow, [this] {
             take_shadows();
             n.pause(c_shadow, clock::now() + batch);
@@ -292,7 +295,7 @@ struct dashboard_node::impl {
 
     void take_commands()
     {
-        r_command.take_each([&](const harbour_msg_ShipCommand& m, const dds_sample_info_t&) {
+        r_command->take_each([&](const harbour_msg_ShipCommand& m, const dds_sample_info_t&) {
             auto& v = vessels[std::string(dds::get_string(m.vessel_id))];
             v.command = m;
             v.command_pending = true;
@@ -318,6 +321,7 @@ struct dashboard_node::impl {
                 harbour_msg_ShipCommand c = m;
                 n.send(w_command, c);
                 ++count.commands_out;
+                own_command(v, c);
             }
         });
     }
@@ -437,6 +441,15 @@ struct dashboard_node::impl {
         c.source = harbour_msg_COMMANDER_MANUAL;
         n.send(w_command, c);
         ++count.commands_out;
+        own_command(v, c);
+    }
+
+    // What this node commanded goes to the pages as a command seen on ShipCommand (with
+    // --watch-commands it also comes back from the reader; either way the newest is sent).
+    void own_command(vessel& v, const harbour_msg_ShipCommand& c)
+    {
+        v.command = c;
+        v.command_pending = true;
     }
 
     // ---- page side (HTTP thread, under the lock) ----

@@ -28,6 +28,10 @@ struct dashboard_options {
     double command_period_s = 0.1; // manual / relayed ShipCommand period (s)
     double deadman_s = 1.0; // no manual message for this long: rpm 0, rudder held (s)
     double time_limit_s = 600.0; // sim time limit of the runs it starts (s)
+    // Also read ShipCommand itself (every commander's commands, not only its own and the
+    // shadows'). Off by default: a monitor reader on ShipCommand slows a lockstep run by a
+    // quarter or more (docs/dashboard.md, "Cost on a lockstep run").
+    bool watch_commands = false;
 };
 
 struct dashboard_counters {
