@@ -214,6 +214,14 @@ TEST(dashboard, page_steers_the_plant_with_dead_man_and_refuses_bad_input)
             && std::abs(c.rudder - rudder) < 1e-9;
     }
     EXPECT_TRUE(manual_on_dds);
+    EXPECT_TRUE(page->wait_for(
+        [&](const std::string& s) {
+            const auto m = parse(s);
+            return of_type("command")(s) && m.value("source", "") == "manual"
+                && !m.value("shadow", true) && std::abs(m.value("rpm", 0.0) - 600.0) < 1e-9;
+        },
+        1s, from))
+        << "the page was not shown the manual command";
 
     // Dead-man: no manual message for 1 s → rpm 0 commanded on DDS, rudder held.
     w.commands.clear();
