@@ -213,4 +213,25 @@ TEST_F(up_test, the_shipped_gnss_and_hil_launch_files_load)
     EXPECT_NE(out.find("--nmea tcp://127.0.0.1:10111"), std::string::npos) << out;
 }
 
+TEST_F(up_test, the_shipped_dashboard_launch_file_loads)
+{
+    auto p = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/dashboard.toml", {"--print"});
+    ASSERT_TRUE(p->wait().success()) << output();
+    const auto out = output();
+    for (const char* name : {"[logger]", "[plant]", "[controller]", "[pilot]", "[dashboard]"}) {
+        EXPECT_NE(out.find(name), std::string::npos) << out;
+    }
+    // Both commanders in shadow: only the dashboard commands the plant.
+    const auto shadows = [&] {
+        std::size_t n = 0;
+        for (auto at = out.find("--shadow"); at != std::string::npos;
+             at = out.find("--shadow", at + 1)) {
+            ++n;
+        }
+        return n;
+    }();
+    EXPECT_EQ(shadows, 2u) << out;
+    EXPECT_NE(out.find("--http 127.0.0.1:8080"), std::string::npos) << out;
+}
+
 } // namespace
