@@ -128,36 +128,53 @@ std::string commander_side::no_state_reason(const vessel_memory& v, const arrive
     return {};
 }
 
+// Answers a state that cannot be steered on: rpm 0, the rudder where the policy left it; said once
+// per stretch. Always false (nothing left to answer).
+bool commander_side::hold(
+    vessel_memory& v, const arrived_state& a, const std::string& why, actions& out)
+{
+    const auto& s = a.state;
+    ++counters_.no_state;
+    if (a.age_s && !(*a.age_s <= settings_.stale_after_s)) {
+        ++counters_.stale;
+    }
+    if (!v.no_state) {
+        out.log(log_level::warn,
+            fmt::format("{} run {} step {}: no state: {}: rpm 0, rudder held at {:.1f}°", v.id,
+                s.run_id, s.step, why.empty() ? std::string("pose not finite") : why,
+                v.last_rudder_rad * 180.0 / std::numbers::pi));
+    }
+    v.no_state = true;
+    publish_command(v, s, dynamics::command{v.last_rudder_rad, 0.0}, out);
+    return false;
+}
+
 // The docking check on a state (every state, in order), false when the run ended here or the
 // state was no state (answered already).
 bool commander_side::check(vessel_memory& v, const arrived_state& a, actions& out)
 {
     const auto& s = a.state;
-    if (const auto why = no_state_reason(v, a); !why.empty()) {
-        ++counters_.no_state;
-        if (a.age_s && !(*a.age_s <= settings_.stale_after_s)) {
-            ++counters_.stale;
+    const auto why = no_state_reason(v, a);
+    if (why.empty()) {
+        if (v.no_state) {
+            v.no_state = false;
+            out.log(log_level::info,
+                fmt::format("{} run {} step {}: steering again", v.id, s.run_id, s.step));
         }
-        if (!v.no_state) {
-            out.log(log_level::warn,
-                fmt::format("{} run {} step {}: no state: {}: rpm 0, rudder held at {:.1f}°", v.id,
-                    s.run_id, s.step, why, v.last_rudder_rad * 180.0 / std::numbers::pi));
+        if (!finite(s.s) || !std::isfinite(s.t_s)) {
+            fault(v, s,
+                fmt::format("non-finite ShipState at step {} (x {}, y {}, psi {})", s.step, s.s.x,
+                    s.s.y, s.s.psi),
+                out);
+            return false;
         }
-        v.no_state = true;
-        publish_command(v, s, dynamics::command{v.last_rudder_rad, 0.0}, out);
-        return false;
     }
-    if (v.no_state) {
-        v.no_state = false;
-        out.log(log_level::info,
-            fmt::format("{} run {} step {}: steering again", v.id, s.run_id, s.step));
-    }
-    if (!finite(s.s) || !std::isfinite(s.t_s)) {
-        fault(v, s,
-            fmt::format("non-finite ShipState at step {} (x {}, y {}, psi {})", s.step, s.s.x,
-                s.s.y, s.s.psi),
-            out);
-        return false;
+    // Every state whose pose was measured is checked for docking, even one too old, or without
+    // the velocity, to steer on: the boat was at the berth when it was measured.
+    const bool pose = (s.valid & valid_pose) != 0 && std::isfinite(s.s.x) && std::isfinite(s.s.y)
+        && std::isfinite(s.s.psi);
+    if (!pose) {
+        return hold(v, a, why, out);
     }
     const auto& g = v.goal.goal;
     if (!finite_goal(g)) {
@@ -175,6 +192,9 @@ bool commander_side::check(vessel_memory& v, const arrived_state& a, actions& ou
                         "psi {:.2f}°",
                 v.id, s.run_id, s.step, s.t_s, e.x_m, e.y_m, e.psi_rad * 180.0 / std::numbers::pi));
         return false;
+    }
+    if (!why.empty()) {
+        return hold(v, a, why, out);
     }
     return true;
 }

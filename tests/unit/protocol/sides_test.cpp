@@ -171,6 +171,11 @@ TEST_F(commander_fixture, no_state_is_answered_rpm_0_with_the_rudder_held_in_any
         said += l.text.find("no state") != std::string::npos;
     }
     EXPECT_EQ(said, 1) << "said once per stretch";
+    // Old, but measured at the berth: the boat was there, so it docked.
+    arrive(state_at(1, 6, 75.0, 35.0, 15.0 * deg), 0.8);
+    ASSERT_EQ(events().size(), 1u);
+    EXPECT_EQ(events()[0].kind, hp::event_kind::docked);
+    EXPECT_EQ(events()[0].step, 6);
 }
 
 TEST_F(commander_fixture, a_policy_that_needs_only_the_pose_steers_without_velocity)

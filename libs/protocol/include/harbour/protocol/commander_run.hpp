@@ -11,9 +11,10 @@
 // No state. A state the policy cannot steer on — its pose, or a velocity the policy needs, not
 // valid, or older than stale_after_s by its own measurement time — is "no state", whatever the
 // run's mode and wherever the state came from: answered with rpm 0 and the rudder held where the
-// policy last put it, counted, said once per stretch, and neither checked for docking nor taken
-// as a FAULT (a navigation feed that loses its fix is not a broken boat). A lockstep state has
-// no measurement time and is never stale.
+// policy last put it, counted, said once per stretch, and never taken as a FAULT (a navigation
+// feed that loses its fix is not a broken boat). One whose pose is valid is still checked for
+// docking: the boat was at the berth when it was measured. A lockstep state has no measurement
+// time and is never stale.
 //
 // The pilot and the ANN controller are this with different policies. No DDS, no threads.
 
@@ -164,6 +165,7 @@ private:
     // Why `a` cannot be steered on; empty if it can.
     std::string no_state_reason(const vessel_memory& v, const arrived_state& a) const;
     bool check(vessel_memory& v, const arrived_state& a, actions& out);
+    bool hold(vessel_memory& v, const arrived_state& a, const std::string& why, actions& out);
     void answer(vessel_memory& v, const arrived_state& a, actions& out);
     // Returns true if the state still needs a policy answer.
     bool take_one(const arrived_state& a, actions& out);
