@@ -33,18 +33,19 @@ speed_t speed_of(unsigned baud)
     }
 }
 
-class serial_source final : public source {
+class serial_source final : public stream_source {
 public:
     serial_source(
         const serial_url& url, line_callback on_line, status_callback on_status, source_options o)
-        : source(to_string(source_url{url}), std::move(on_line), std::move(on_status), std::move(o))
+        : stream_source(
+            to_string(source_url{url}), std::move(on_line), std::move(on_status), std::move(o))
         , url_(url)
     {
     }
     ~serial_source() override { stop(); }
 
 private:
-    unique_fd open_once(std::string& reason)
+    unique_fd open_once(std::string& reason) override
     {
         // O_NOCTTY: a receiver's port must never become this process's controlling terminal.
         unique_fd fd(::open(url_.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
@@ -77,45 +78,7 @@ private:
         return fd;
     }
 
-    void run() override
-    {
-        char buf[4096];
-        while (!stop_requested()) {
-            std::string reason;
-            unique_fd fd = open_once(reason);
-            if (!fd) {
-                report_down(reason);
-                pause(next_backoff());
-                continue;
-            }
-            report_up();
-            reset_partial();
-            while (!stop_requested()) {
-                const short ev = wait(fd.get(), POLLIN, std::chrono::milliseconds(-1));
-                if (ev == 0) {
-                    continue;
-                }
-                const ssize_t n = ::read(fd.get(), buf, sizeof buf);
-                if (n > 0) {
-                    deliver(
-                        std::string_view(buf, static_cast<std::size_t>(n)), nav::wall_clock::now());
-                    continue;
-                }
-                if (n < 0 && (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK)) {
-                    if ((ev & (POLLHUP | POLLERR)) == 0) {
-                        continue;
-                    }
-                }
-                // EIO: the device went away (USB unplugged, the pty's other side closed);
-                // 0 or a hang-up without data: the same.
-                report_down(n < 0 && errno != EAGAIN ? error_text(errno) : "device hung up");
-                break;
-            }
-            if (!stop_requested()) {
-                pause(next_backoff());
-            }
-        }
-    }
+    const char* end_of_stream() const override { return "device hung up"; }
 
     serial_url url_;
 };

@@ -32,6 +32,48 @@ std::string error_text(int err)
     return ::strerror_r(err, buf, sizeof buf);
 }
 
+void stream_source::run()
+{
+    char buf[4096];
+    while (!stop_requested()) {
+        std::string reason;
+        unique_fd fd = open_once(reason);
+        if (!fd) {
+            if (stop_requested()) {
+                return;
+            }
+            report_down(reason);
+            pause(next_backoff());
+            continue;
+        }
+        report_up();
+        reset_partial();
+        while (!stop_requested()) {
+            const short ev = wait(fd.get(), POLLIN, std::chrono::milliseconds(-1));
+            if (ev == 0) {
+                continue; // woken: the loop condition sees the stop
+            }
+            const ssize_t n = ::read(fd.get(), buf, sizeof buf);
+            if (n > 0) {
+                deliver(std::string_view(buf, static_cast<std::size_t>(n)), nav::wall_clock::now());
+                continue;
+            }
+            const int err = n < 0 ? errno : 0;
+            const bool retry = n < 0 && (err == EINTR || err == EAGAIN || err == EWOULDBLOCK);
+            if (retry && (ev & (POLLHUP | POLLERR)) == 0) {
+                continue;
+            }
+            // The end of the stream, an error, or a hang-up with nothing to read (EIO: a USB
+            // receiver unplugged, a pty's other side closed).
+            report_down(n < 0 && !retry ? error_text(err) : end_of_stream());
+            break;
+        }
+        if (!stop_requested()) {
+            pause(next_backoff());
+        }
+    }
+}
+
 } // namespace detail
 
 const char* to_string(source_event e)

@@ -47,6 +47,20 @@ private:
 // strerror(err) as a std::string, thread-safely.
 std::string error_text(int err);
 
+// A byte stream that is opened, read until it fails, and opened again after a back-off (TCP, a
+// serial port): the loop and the outage reports are here, how to open is the subclass's.
+class stream_source : public source {
+protected:
+    using source::source;
+    // Opens the stream, or returns none with `reason` said (the outage report).
+    virtual unique_fd open_once(std::string& reason) = 0;
+    // What a read of 0 bytes (end of stream) means here: "closed by the peer", ...
+    virtual const char* end_of_stream() const = 0;
+
+private:
+    void run() final;
+};
+
 std::unique_ptr<source> make_tcp_source(
     const tcp_url& url, line_callback on_line, status_callback on_status, source_options o);
 std::unique_ptr<source> make_udp_source(

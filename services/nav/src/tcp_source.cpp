@@ -15,11 +15,12 @@ namespace harbour::nav_io::detail {
 
 namespace {
 
-class tcp_source final : public source {
+class tcp_source final : public stream_source {
 public:
     tcp_source(
         const tcp_url& url, line_callback on_line, status_callback on_status, source_options o)
-        : source(to_string(source_url{url}), std::move(on_line), std::move(on_status), std::move(o))
+        : stream_source(
+            to_string(source_url{url}), std::move(on_line), std::move(on_status), std::move(o))
         , url_(url)
     {
     }
@@ -27,7 +28,7 @@ public:
 
 private:
     // A connected socket, or an empty one with `reason` saying why not.
-    unique_fd connect_once(std::string& reason)
+    unique_fd open_once(std::string& reason) override
     {
         addrinfo hints{};
         hints.ai_family = AF_UNSPEC;
@@ -75,44 +76,7 @@ private:
         return {};
     }
 
-    void run() override
-    {
-        char buf[4096];
-        while (!stop_requested()) {
-            std::string reason;
-            unique_fd fd = connect_once(reason);
-            if (!fd) {
-                if (stop_requested()) {
-                    return;
-                }
-                report_down(reason);
-                pause(next_backoff());
-                continue;
-            }
-            report_up();
-            reset_partial();
-            while (!stop_requested()) {
-                const short ev = wait(fd.get(), POLLIN, std::chrono::milliseconds(-1));
-                if (ev == 0) {
-                    continue; // woken: the loop condition sees the stop
-                }
-                const ssize_t n = ::recv(fd.get(), buf, sizeof buf, 0);
-                if (n > 0) {
-                    deliver(
-                        std::string_view(buf, static_cast<std::size_t>(n)), nav::wall_clock::now());
-                    continue;
-                }
-                if (n < 0 && (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK)) {
-                    continue;
-                }
-                report_down(n == 0 ? "closed by the peer" : error_text(errno));
-                break;
-            }
-            if (!stop_requested()) {
-                pause(next_backoff());
-            }
-        }
-    }
+    const char* end_of_stream() const override { return "closed by the peer"; }
 
     tcp_url url_;
 };
