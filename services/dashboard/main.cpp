@@ -68,7 +68,9 @@ int main(int argc, char** argv)
             "directory of the page (default: the installed one)",
             cxxopts::value<std::string>()->default_value(""))("watch-commands",
             "also show every commander's ShipCommands (costs a lockstep run about a quarter of "
-            "its speed; without it: the dashboard's own and the shadows')");
+            "its speed; without it: the dashboard's own and the shadows')")("db",
+            "SQLite log for the runs table and replays (read-only; the logger may be writing it)",
+            cxxopts::value<std::string>()->default_value(""));
         harbour::node::add_name_flag(options,
             "dashboard name: its Presence and the RunControl.commander of the runs it starts",
             "dashboard");
@@ -89,6 +91,7 @@ int main(int argc, char** argv)
         const auto [addr, port] = parse_http(result["http"].as<std::string>());
         opt.http.address = addr;
         opt.http.port = port;
+        opt.db_path = result["db"].as<std::string>();
         opt.http.www_dir = result["www"].as<std::string>();
         if (opt.http.www_dir.empty()) {
             opt.http.www_dir = find_www();

@@ -5,6 +5,7 @@
 #include "harbour/dashboard/dashboard_node.hpp"
 
 #include "harbour/dds/dds.hpp"
+#include "harbour/logstore/reader.hpp"
 #include "harbour/node/convert.hpp"
 #include "harbour/node/presence.hpp"
 
@@ -21,6 +22,8 @@ namespace harbour::dashboard {
 namespace {
 using clock = std::chrono::steady_clock;
 using json = nlohmann::json;
+// Text from the domain (a RunEvent's reason) need not be UTF-8: replaced, never thrown on.
+constexpr auto bad_utf8 = json::error_handler_t::replace;
 
 constexpr double rad_per_deg = 0.017453292519943295;
 // The node's timer period: states are pushed and commands published on this grid (s).
@@ -139,6 +142,11 @@ struct dashboard_node::impl {
         std::uint32_t max_run = 0; // highest run id seen for the vessel
         std::uint32_t run_id = 0; // the run this dashboard started and commands
         bool live = false; // that run has not ended
+        std::optional<json> run; // the newest RunControl START seen, as its page message
+        // The last run this dashboard started, to start again on reset.
+        std::optional<protocol::run_control> last_start;
+        std::optional<protocol::goal_sample> last_goal;
+        bool restart_pending = false; // reset: start last_start again once the old run ended
         std::string mode = "manual";
         double rudder_rad = 0.0;
         double rpm = 0.0;
@@ -208,13 +216,27 @@ struct dashboard_node::impl {
             return greeting(id);
         };
         cb.on_message = [this](page_id id, std::string_view frame) {
-            auto lock = n.lock();
             try {
-                handle(frame);
+                const json m = parse(frame);
+                const std::string type = text(m, "type");
+                if (type == "runs" || type == "replay") {
+                    // Read without the node's lock: a long run takes a while to read and the
+                    // DDS loop must not wait for it. The log is only read, never written.
+                    std::string answer = type == "runs" ? runs_answer() : replay_answer(m);
+                    http->send(id, std::move(answer));
+                    auto lock = n.lock();
+                    ++count.messages_in;
+                    count.replays_sent += type == "replay" ? 1 : 0;
+                    return;
+                }
+                auto lock = n.lock();
+                handle(type, m);
                 ++count.messages_in;
             } catch (const refusal& e) {
+                auto lock = n.lock();
                 refuse(id, e.what());
             } catch (const std::exception& e) {
+                auto lock = n.lock();
                 refuse(id, std::string("not accepted: ") + e.what());
             }
             n.wake();
@@ -240,7 +262,9 @@ struct dashboard_node::impl {
     {
         ++count.refused;
         spdlog::warn("page {}: {}", id, what);
-        http->send(id, json{{"type", "error"}, {"what", what}, {"refused", count.refused}}.dump());
+        http->send(id,
+            json{{"type", "error"}, {"what", what}, {"refused", count.refused}}.dump(
+                -1, ' ', false, bad_utf8));
     }
 
     json manual_json(const std::string& id, const vessel& v) const
@@ -260,12 +284,16 @@ struct dashboard_node::impl {
             {"ship",
                 {{"length_m", opt.ship.length_m}, {"beam_m", opt.ship.breadth_m},
                     {"rudder_max_rad", opt.ship.lim.rudder_max_rad},
-                    {"rpm_min", opt.ship.lim.rpm_min}, {"rpm_max", opt.ship.lim.rpm_max}}}}
-                          .dump());
+                    {"rpm_min", opt.ship.lim.rpm_min}, {"rpm_max", opt.ship.lim.rpm_max}}},
+            {"log", opt.db_path.empty() ? json(nullptr) : json(opt.db_path)}}
+                          .dump(-1, ' ', false, bad_utf8));
         for (const auto& [id, v] : vessels) {
-            out.push_back(manual_json(id, v).dump());
+            out.push_back(manual_json(id, v).dump(-1, ' ', false, bad_utf8));
             if (v.goal) {
                 out.push_back(v.goal->dump());
+            }
+            if (v.run) {
+                out.push_back(v.run->dump());
             }
         }
         return out;
@@ -273,7 +301,7 @@ struct dashboard_node::impl {
 
     void broadcast_manual(const std::string& id, const vessel& v)
     {
-        http->broadcast(manual_json(id, v).dump());
+        http->broadcast(manual_json(id, v).dump(-1, ' ', false, bad_utf8));
     }
 
     // ---- DDS side (loop thread, under the lock) ----
@@ -332,7 +360,8 @@ struct dashboard_node::impl {
             const std::string id(dds::get_string(m.vessel_id));
             auto& v = vessels[id];
             seen_run(v, m.run_id);
-            if (v.live && m.run_id == v.run_id && terminal(m.kind)) {
+            const bool ended_ours = m.run_id == v.run_id && terminal(m.kind);
+            if (v.live && ended_ours) {
                 v.live = false;
                 spdlog::info("{} run {}: {} ({})", id, m.run_id, dds::event_kind_name(m.kind),
                     dds::get_string(m.reason));
@@ -341,7 +370,11 @@ struct dashboard_node::impl {
                 {"kind", dds::event_kind_name(m.kind)}, {"t", m.t}, {"step", m.step},
                 {"origin", std::string(dds::get_string(m.origin))},
                 {"reason", std::string(dds::get_string(m.reason))}}
-                                .dump());
+                                .dump(-1, ' ', false, bad_utf8));
+            if (ended_ours && v.restart_pending) {
+                v.restart_pending = false;
+                start_run(id, v, *v.last_start, *v.last_goal);
+            }
         });
     }
 
@@ -359,8 +392,30 @@ struct dashboard_node::impl {
     void take_controls()
     {
         r_control.take_each([&](const harbour_msg_RunControl& m, const dds_sample_info_t&) {
-            seen_run(vessels[std::string(dds::get_string(m.vessel_id))], m.run_id);
+            const std::string id(dds::get_string(m.vessel_id));
+            auto& v = vessels[id];
+            seen_run(v, m.run_id);
+            if (m.action != harbour_msg_ACTION_START) {
+                return;
+            }
+            json waves = nullptr;
+            if (m.condition == harbour_msg_CONDITION_WAVES) {
+                waves = waves_json(m.waves);
+            }
+            v.run = json{{"type", "run"}, {"vessel", id}, {"run_id", m.run_id},
+                {"condition", m.condition == harbour_msg_CONDITION_WAVES ? "waves" : "calm"},
+                {"mode", m.mode == harbour_msg_MODE_REALTIME ? "realtime" : "lockstep"},
+                {"warp", m.warp}, {"x0", m.x0}, {"y0", m.y0}, {"psi0", m.psi0},
+                {"commander", std::string(dds::get_string(m.commander))}, {"waves", waves}};
+            http->broadcast(v.run->dump());
         });
+    }
+
+    static json waves_json(const harbour_msg_WaveParams& w)
+    {
+        return json{{"model", std::string(dds::get_string(w.model))},
+            {"direction_rad", w.direction_rad}, {"amplitude_m", w.amplitude_m},
+            {"wavelength_m", w.wavelength_m}, {"hs_m", w.hs_m}, {"tp_s", w.tp_s}};
     }
 
     json command_json(const harbour_msg_ShipCommand& c, bool shadow) const
@@ -403,19 +458,20 @@ struct dashboard_node::impl {
                     {"step", s.step}, {"t", s.t}, {"x", s.x}, {"y", s.y}, {"psi", s.psi},
                     {"u", s.u}, {"v", s.v}, {"r", s.r}, {"valid", s.valid},
                     {"source", source_name(s.source)},
-                    {"age_s", age}}.dump());
+                    {"age_s", age}}.dump(-1, ' ', false, bad_utf8));
                 v.state_pending = false;
                 ++count.states_pushed;
                 pushed = true;
             }
             if (v.command_pending) {
-                http->broadcast(command_json(*v.command, false).dump());
+                http->broadcast(command_json(*v.command, false).dump(-1, ' ', false, bad_utf8));
                 v.command_pending = false;
                 pushed = true;
             }
             for (std::size_t i = 0; i < v.shadow.size(); ++i) {
                 if (v.shadow_pending[i]) {
-                    http->broadcast(command_json(*v.shadow[i], true).dump());
+                    http->broadcast(
+                        command_json(*v.shadow[i], true).dump(-1, ' ', false, bad_utf8));
                     v.shadow_pending[i] = false;
                     pushed = true;
                 }
@@ -463,16 +519,20 @@ struct dashboard_node::impl {
         return {id, &vessels[id]};
     }
 
-    void handle(std::string_view frame)
+    static json parse(std::string_view frame)
     {
-        const json m = json::parse(frame.begin(), frame.end(), nullptr, false);
+        json m = json::parse(frame.begin(), frame.end(), nullptr, false);
         if (m.is_discarded()) {
             throw refusal("malformed JSON");
         }
         if (!m.is_object()) {
             throw refusal("a message is a JSON object");
         }
-        const std::string type = text(m, "type");
+        return m;
+    }
+
+    void handle(const std::string& type, const json& m)
+    {
         if (type == "manual") {
             on_manual(m);
         } else if (type == "takeover") {
@@ -481,6 +541,8 @@ struct dashboard_node::impl {
             on_start(m);
         } else if (type == "stop") {
             on_stop(m);
+        } else if (type == "reset") {
+            on_reset(m);
         } else {
             throw refusal("unknown message type '" + type + "'");
         }
@@ -558,7 +620,10 @@ struct dashboard_node::impl {
             throw refusal("'condition' must be calm or waves");
         }
         rc.mode = protocol::step_mode::realtime;
-        rc.warp = 1.0;
+        rc.warp = optional_number(m, "warp").value_or(1.0);
+        if (rc.warp < 0.1 || rc.warp > 100.0) {
+            throw refusal("'warp' must be in 0.1..100");
+        }
         rc.time_limit_s = opt.time_limit_s;
         rc.commander = opt.name;
         protocol::goal_sample g;
@@ -566,6 +631,34 @@ struct dashboard_node::impl {
         g.goal.x_m = optional_number(m, "goal_x").value_or(g.goal.x_m);
         g.goal.y_m = optional_number(m, "goal_y").value_or(g.goal.y_m);
         g.goal.psi_rad = optional_number(m, "goal_psi").value_or(g.goal.psi_rad);
+        for (double q : {g.goal.x_m, g.goal.y_m}) {
+            if (std::abs(q) > 1e5) {
+                throw refusal("berth beyond 100 km");
+            }
+        }
+        // A head sea at the berth unless told otherwise, as in the shipped scenarios.
+        rc.waves.direction_rad
+            = optional_number(m, "wave_direction").value_or(g.goal.psi_rad + 3.141592653589793);
+        if (rc.condition == protocol::sea_condition::waves) {
+            g.goal.tolerance = 0.10;
+        }
+        v.last_start = rc;
+        v.last_goal = g;
+        v.restart_pending = false;
+        if (v.live) {
+            // A new start replaces the run going on, once the plant has ended it.
+            send_stop(id, v);
+            v.restart_pending = true;
+            broadcast_manual(id, v);
+            return;
+        }
+        start_run(id, v, rc, g);
+    }
+
+    void start_run(
+        const std::string& id, vessel& v, protocol::run_control rc, protocol::goal_sample g)
+    {
+        const std::string cond = rc.condition == protocol::sea_condition::waves ? "waves" : "calm";
         rc.run_id = v.max_run + 1;
         g.run_id = rc.run_id;
         v.max_run = rc.run_id;
@@ -580,10 +673,32 @@ struct dashboard_node::impl {
         n.send(w_goal, wg);
         n.send(w_control, wc);
         ++count.runs_started;
-        spdlog::info("{} run {}: START real time from ({:.1f} m, {:.1f} m, {:.1f}°), {}, {} "
-                     "in command",
-            id, rc.run_id, rc.initial.x, rc.initial.y, rc.initial.psi / rad_per_deg, cond, v.mode);
+        spdlog::info("{} run {}: START real time (warp {}) from ({:.1f} m, {:.1f} m, {:.1f}°), "
+                     "{}, {} in command",
+            id, rc.run_id, rc.warp, rc.initial.x, rc.initial.y, rc.initial.psi / rad_per_deg, cond,
+            v.mode);
         broadcast_manual(id, v);
+    }
+
+    // Back to the last start: the run going on is stopped and, once its end is seen, the same
+    // start is made again as a new run; the sliders go back to zero.
+    void on_reset(const json& m)
+    {
+        auto [id, vp] = vessel_of(m);
+        auto& v = *vp;
+        if (!v.last_start) {
+            throw refusal("no run of '" + id + "' started here to reset");
+        }
+        v.rudder_rad = 0.0;
+        v.rpm = 0.0;
+        v.active = false;
+        if (v.live) {
+            send_stop(id, v);
+            v.restart_pending = true;
+            broadcast_manual(id, v);
+            return;
+        }
+        start_run(id, v, *v.last_start, *v.last_goal);
     }
 
     void on_stop(const json& m)
@@ -593,6 +708,13 @@ struct dashboard_node::impl {
         if (v.run_id == 0) {
             throw refusal("no run of '" + id + "' started here");
         }
+        v.restart_pending = false;
+        send_stop(id, v);
+        broadcast_manual(id, v);
+    }
+
+    void send_stop(const std::string& id, vessel& v)
+    {
         protocol::run_control rc;
         rc.vessel = id;
         rc.run_id = v.run_id;
@@ -605,15 +727,127 @@ struct dashboard_node::impl {
         v.live = false;
         v.active = false;
         spdlog::info("{} run {}: STOP", id, rc.run_id);
-        broadcast_manual(id, v);
+    }
+
+    // ---- the log (HTTP thread, without the lock: only opt and http are used) ----
+
+    logstore::reader open_log() const
+    {
+        if (opt.db_path.empty()) {
+            throw refusal("no log: start the dashboard with --db FILE");
+        }
+        try {
+            return logstore::reader(opt.db_path);
+        } catch (const std::exception& e) {
+            throw refusal(std::string("log: ") + e.what());
+        }
+    }
+
+    static json or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+    static json waves_of(const logstore::run_info& r)
+    {
+        if (r.wave_json.empty()) {
+            return nullptr;
+        }
+        const json w = json::parse(r.wave_json, nullptr, false);
+        if (!w.is_object()) {
+            return nullptr;
+        }
+        json out = json::object();
+        for (const char* k :
+            {"model", "direction_rad", "amplitude_m", "wavelength_m", "hs_m", "tp_s"}) {
+            if (w.contains(k)) {
+                out[k] = w[k];
+            }
+        }
+        return out;
+    }
+
+    std::string runs_answer() const
+    {
+        const auto log = open_log();
+        json runs = json::array();
+        try {
+            for (const auto& r : log.runs()) {
+                runs.push_back(json{{"vessel", r.vessel_id}, {"run_id", r.run_id},
+                    {"condition", r.condition}, {"mode", r.mode}, {"commander", r.commander},
+                    {"outcome", r.outcome ? json(*r.outcome) : json(nullptr)},
+                    {"time_s", or_null(r.time_s)},
+                    {"steps", r.steps ? json(*r.steps) : json(nullptr)},
+                    {"complete", r.complete ? json(*r.complete) : json(nullptr)},
+                    {"source", r.source ? json(*r.source) : json(nullptr)}, {"x0", r.x0},
+                    {"y0", r.y0}, {"psi0", r.psi0}, {"goal_x", or_null(r.goal_x)},
+                    {"goal_y", or_null(r.goal_y)}, {"goal_psi", or_null(r.goal_psi)}});
+            }
+        } catch (const std::exception& e) {
+            throw refusal(std::string("log: ") + e.what());
+        }
+        return json{{"type", "runs"}, {"log", opt.db_path}, {"runs", runs}}.dump(
+            -1, ' ', false, bad_utf8);
+    }
+
+    std::string replay_answer(const json& m) const
+    {
+        const std::string vessel = text(m, "vessel");
+        const double run = number(m, "run_id");
+        if (run < 0 || run > 9.0e15 || run != std::floor(run)) {
+            throw refusal("'run_id' must be a whole number ≥ 0");
+        }
+        const auto run_id = static_cast<std::int64_t>(run);
+        const auto log = open_log();
+        std::optional<logstore::run_info> info;
+        std::vector<logstore::step_row> steps;
+        try {
+            info = log.run(vessel, run_id);
+            if (info) {
+                steps = log.steps(vessel, run_id);
+            }
+        } catch (const std::exception& e) {
+            throw refusal(std::string("log: ") + e.what());
+        }
+        if (!info) {
+            throw refusal("no run " + vessel + "/" + std::to_string(run_id) + " in the log");
+        }
+        const std::size_t every = std::max<std::size_t>(
+            1, (steps.size() + opt.replay_max_samples - 1) / opt.replay_max_samples);
+        json t = json::array(), x = json::array(), y = json::array(), psi = json::array(),
+             u = json::array(), v = json::array(), r = json::array(), rudder = json::array(),
+             rpm = json::array();
+        for (std::size_t i = 0; i < steps.size(); i += every) {
+            const auto& s = steps[i].state;
+            t.push_back(s.t);
+            x.push_back(s.x);
+            y.push_back(s.y);
+            psi.push_back(s.psi);
+            u.push_back(s.u);
+            v.push_back(s.v);
+            r.push_back(s.r);
+            const auto& c = steps[i].command;
+            rudder.push_back(c ? json(c->rudder) : json(nullptr));
+            rpm.push_back(c ? json(c->rpm) : json(nullptr));
+        }
+        json goal = nullptr;
+        if (info->goal_x && info->goal_y && info->goal_psi) {
+            goal = json{{"x", *info->goal_x}, {"y", *info->goal_y}, {"psi", *info->goal_psi},
+                {"tolerance", info->tolerance.value_or(0.05)}};
+        }
+        return json{{"type", "replay"}, {"vessel", vessel}, {"run_id", run_id},
+            {"condition", info->condition},
+            {"outcome", info->outcome ? json(*info->outcome) : json(nullptr)}, {"goal", goal},
+            {"waves", waves_of(*info)}, {"decimated", every}, {"t", t}, {"x", x}, {"y", y},
+            {"psi", psi}, {"u", u}, {"v", v}, {"r", r}, {"rudder", rudder}, {"rpm", rpm}}
+            .dump(-1, ' ', false, bad_utf8);
     }
 
     std::string summary() const
     {
-        return fmt::format("{} summary: pages {}, messages in {} (refused {}), states in {} "
-                           "(pushed {}), commands out {}, dead-man trips {}, runs started {}",
+        return fmt::format(
+            "{} summary: pages {}, messages in {} (refused {}), states in {} "
+            "(pushed {}), commands out {}, dead-man trips {}, runs started {}, replays {}",
             opt.name, count.pages_opened, count.messages_in, count.refused, count.states_in,
-            count.states_pushed, count.commands_out, count.deadman_trips, count.runs_started);
+            count.states_pushed, count.commands_out, count.deadman_trips, count.runs_started,
+            count.replays_sent);
     }
 };
 

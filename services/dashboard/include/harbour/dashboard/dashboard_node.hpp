@@ -5,12 +5,14 @@
 // take-overs and run control from the pages. In manual mode it is the run's commander: it
 // publishes ShipCommand (COMMANDER_MANUAL) at a fixed rate with the latest slider values and
 // cuts the rpm to 0 when no manual message came for the dead-man time. In ann or pilot mode it
-// republishes the latest shadow command of that commander as the real one.
+// republishes the latest shadow command of that commander as the real one. With a log database
+// it answers the pages' requests for the runs table and for a whole logged run to replay.
 
 #include "harbour/dashboard/http_server.hpp"
 #include "harbour/dds/waitset.hpp"
 #include "harbour/dynamics/ship.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,6 +34,11 @@ struct dashboard_options {
     // shadows'). Off by default: a monitor reader on ShipCommand slows a lockstep run by a
     // quarter or more (docs/dashboard.md, "Cost on a lockstep run").
     bool watch_commands = false;
+    // The SQLite log the runs table and replays read (read-only; the logger may be writing it).
+    // Empty: no log, the pages are told so and runs/replay requests are refused.
+    std::string db_path;
+    // A replay carries at most this many samples; a longer run is decimated evenly (-).
+    std::size_t replay_max_samples = 20000;
 };
 
 struct dashboard_counters {
@@ -43,6 +50,7 @@ struct dashboard_counters {
     std::uint64_t commands_out = 0; // ShipCommands this node published
     std::uint64_t deadman_trips = 0;
     std::uint64_t runs_started = 0;
+    std::uint64_t replays_sent = 0; // replay answers (whole logged runs) sent to pages
 };
 
 class dashboard_node {
