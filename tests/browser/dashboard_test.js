@@ -46,6 +46,35 @@ function serve_static(req, res) {
   fs.createReadStream(file).pipe(res);
 }
 
+// The fake run log: what `runs` answers (newest last, as the server sends it) and the runs a
+// `replay` can load.
+let hello_log = 'fake-harbour.db'; // hello.log for the next page to connect (null: no log)
+const fake_runs = [
+  {vessel: 'boat1', run_id: 1, condition: 'waves', mode: 'realtime', commander: 'dashboard', outcome: 'DOCKED', time_s: 39.9,
+    steps: 400, complete: true, source: 'simulation', x0: 10, y0: 0, psi0: 0.35, goal_x: 75, goal_y: 35, goal_psi: 0.26},
+  {vessel: 'boat1', run_id: 2, condition: 'calm', mode: 'lockstep', commander: 'campaign', outcome: 'TIMEOUT', time_s: 600.04,
+    steps: 6000, complete: false, source: 'simulation', x0: 0, y0: 0, psi0: 0, goal_x: 75, goal_y: 35, goal_psi: 0.26},
+  {vessel: 'boat2', run_id: 7, condition: 'calm', mode: 'realtime', commander: 'dashboard', outcome: null, time_s: null,
+    steps: null, complete: null, source: null, x0: 40, y0: 20, psi0: 0, goal_x: null, goal_y: null, goal_psi: null},
+];
+const replay_waves = {model: 'regular', direction_rad: 3.40, amplitude_m: 0.1, wavelength_m: 4.7, hs_m: 0.2, tp_s: 1.74};
+// A logged turn: 400 samples 0.1 s apart at 1.5 m/s, the heading rising 0.04 rad/s from 20°; no
+// command logged for the first 5 samples.
+function fake_replay(vessel, run_id) {
+  const r = {type: 'replay', vessel, run_id, condition: 'waves', outcome: 'DOCKED',
+    goal: {x: 75, y: 35, psi: 0.26, tolerance: 0.05}, waves: replay_waves, decimated: 1,
+    t: [], x: [], y: [], psi: [], u: [], v: [], r: [], rudder: [], rpm: []};
+  let x = 10, y = 0, psi = 0.35;
+  for (let i = 0; i < 400; i += 1) {
+    r.t.push(+(0.1 * i).toFixed(1)); r.x.push(x); r.y.push(y); r.psi.push(psi);
+    r.u.push(1.5); r.v.push(0); r.r.push(0.04);
+    r.rudder.push(i < 5 ? null : -0.15); r.rpm.push(i < 5 ? null : 800);
+    x += 0.1 * 1.5 * Math.cos(psi); y += 0.1 * 1.5 * Math.sin(psi); psi += 0.1 * 0.04;
+  }
+  return r;
+}
+const replay_sample = fake_replay('boat1', 1);
+
 const received = []; // every message a page sent: {client, msg, at_ms}
 const clients = [];
 const server = http.createServer(serve_static);
@@ -55,12 +84,22 @@ server.on('upgrade', (req, socket, head) => {
   wss.handleUpgrade(req, socket, head, (ws) => {
     const id = clients.length;
     clients.push(ws);
+    const log = hello_log;
     ws.on('message', (data) => {
-      try { received.push({client: id, msg: JSON.parse(String(data)), at_ms: Date.now()}); } catch (e) {
-        received.push({client: id, msg: {type: 'unparsable', text: String(data)}, at_ms: Date.now()});
+      let msg;
+      try { msg = JSON.parse(String(data)); } catch (e) { msg = {type: 'unparsable', text: String(data)}; }
+      received.push({client: id, msg, at_ms: Date.now()});
+      // The log's answers, to the asking page only (as the real server).
+      if (msg.type === 'runs') {
+        ws.send(JSON.stringify(log === null ? {type: 'error', what: 'no log: start the dashboard with --db FILE', refused: 1} :
+          {type: 'runs', log, runs: fake_runs}));
+      } else if (msg.type === 'replay') {
+        const known = log !== null && fake_runs.some((r) => r.vessel === msg.vessel && r.run_id === msg.run_id);
+        ws.send(JSON.stringify(known ? fake_replay(msg.vessel, msg.run_id) :
+          {type: 'error', what: 'no run ' + msg.vessel + '/' + msg.run_id + ' in the log', refused: 1}));
       }
     });
-    ws.send(JSON.stringify({type: 'hello', vessels: ['boat1'],
+    ws.send(JSON.stringify({type: 'hello', vessels: ['boat1'], log,
       ship: {length_m: 9.45, beam_m: 2.5, rudder_max_rad: ship_rudder_max_deg * deg, rpm_min: 0, rpm_max: 2000}}));
     ws.send(JSON.stringify({type: 'goal', vessel: 'boat1', x: 75, y: 35, psi: 15 * deg, tolerance: 0.05}));
   });
@@ -289,12 +328,240 @@ async function main() {
     await page.getByLabel('Initial y east in metres').fill('-3');
     await page.getByLabel('Initial heading in degrees from north towards east').fill('30');
     await page.getByLabel('Sea condition').selectOption('waves');
+    await page.locator('#start-warp').fill('5');
     await page.getByRole('button', {name: 'Start a run from this state'}).click();
     const s = await until('start message', () => sent(0, 'start')[0]);
     expect(s.msg.x === 5 && s.msg.y === -3 && Math.abs(s.msg.psi - 30 * deg) < 1e-12 && s.msg.condition === 'waves' &&
-      s.msg.vessel === 'boat1', 'start message ' + JSON.stringify(s.msg));
+      s.msg.vessel === 'boat1' && s.msg.warp === 5, 'start message ' + JSON.stringify(s.msg));
+    // A warp outside 0.1..100 is not sent.
+    await page.locator('#start-warp').fill('500');
+    await page.getByRole('button', {name: 'Start a run from this state'}).click();
+    await sleep(150);
+    expect(sent(0, 'start').length === 1 && /warp/.test(await page.locator('#error').textContent()), 'warp 500 was sent');
+    await page.locator('#start-warp').fill('1');
     await page.getByRole('button', {name: 'Stop the run'}).click();
     await until('stop message', () => sent(0, 'stop').find((r) => r.msg.vessel === 'boat1'));
+  });
+
+  await check('reset sends reset for the selected vessel and stops the manual stream', async () => {
+    await page.getByLabel('Manual control').check();
+    await until('page 1 streaming', async () => { const n = sent(0, 'manual').length; await sleep(250); return sent(0, 'manual').length > n; });
+    await page.locator('#reset').click();
+    const r = await until('reset message', () => sent(0, 'reset')[0]);
+    expect(r.msg.vessel === 'boat1' && Object.keys(r.msg).length === 2, 'reset message ' + JSON.stringify(r.msg));
+    await sleep(200);
+    const n = sent(0, 'manual').length;
+    await sleep(400);
+    expect(sent(0, 'manual').length === n, 'manual commands still stream after reset');
+    expect(Number(await page.locator('#rudder').inputValue()) === 0 && Number(await page.locator('#rpm').inputValue()) === 0,
+      'sliders not back to 0');
+  });
+
+  // Pixels of the waves' colour in the map's top-left corner, split by which side of the arrow's
+  // centre (32, 30) CSS px they lie along the screen direction of `dir` (sin dir, −cos dir): the
+  // arrow head is on the side the waves travel to.
+  const wave_pixels = (dir) => page.evaluate((dir) => {
+    const c = document.getElementById('map'), d = window.devicePixelRatio || 1;
+    const w = Math.round(56 * d), h = Math.round(60 * d);
+    const px = c.getContext('2d').getImageData(0, 0, w, h).data;
+    let n = 0, head = 0, tail = 0;
+    for (let i = 0; i < px.length; i += 4) {
+      if (px[i + 3] > 200 && px[i] < 60 && px[i + 1] > 90 && px[i + 1] < 160 && px[i + 2] > 100 && px[i + 2] < 170) {
+        n += 1;
+        const along = ((i / 4) % w / d - 32) * Math.sin(dir) - (Math.floor(i / 4 / w) / d - 30) * Math.cos(dir);
+        if (along > 5) head += 1; else if (along < -5) tail += 1;
+      }
+    }
+    return {n, head, tail};
+  }, dir);
+  await check('a run with waves draws the waves arrow the way they travel; calm removes it', async () => {
+    const map = page.locator('#map');
+    const cases = [[3.40, '194.8'], [0, '0.0'], [Math.PI / 2, '90.0'], [-0.5, '331.4'], [2 * Math.PI - 1e-6, '0.0']];
+    const got = [];
+    for (const [dir, want] of cases) {
+      broadcast({type: 'run', vessel: 'boat1', run_id: 1, condition: 'waves', mode: 'realtime', warp: 1, x0: 0, y0: 0, psi0: 0,
+        commander: 'dashboard', waves: {model: dir === 0 ? 'irregular' : 'regular', direction_rad: dir, amplitude_m: 0.1,
+          wavelength_m: 4.7, hs_m: 0.2, tp_s: 1.74}});
+      await until(`data-wave-dir ${want}`, async () => (await map.getAttribute('data-wave-dir')) === want);
+      await sleep(100);
+      const p = await wave_pixels(dir);
+      expect(p.n > 40 && p.head > 1.5 * p.tail, `waves towards ${want}°: ${p.n} arrow pixels, ${p.head} on the head's side, ${p.tail} on the tail's`);
+      got.push(`${want}° (${p.head}/${p.tail} px)`);
+      // An irregular sea is labelled with its significant height.
+      if (dir === 0) {
+        const info = await page.locator('#run-info').textContent();
+        expect(info.includes('waves towards 0°, Hs 0.20 m'), 'run info: ' + info);
+      }
+    }
+    expect((await page.locator('#run-info').textContent()).startsWith('Run 1: waves towards 0°, a 0.10 m, realtime, warp 1'), 'run info: ' +
+      (await page.locator('#run-info').textContent()));
+    broadcast({type: 'run', vessel: 'boat1', run_id: 1, condition: 'calm', mode: 'realtime', warp: 1, x0: 0, y0: 0, psi0: 0,
+      commander: 'dashboard', waves: null});
+    await until('no data-wave-dir in calm water', async () => (await map.getAttribute('data-wave-dir')) === null);
+    await sleep(100);
+    const p = await wave_pixels(0);
+    expect(p.n === 0, `${p.n} arrow-coloured pixels left in calm water`);
+    return got.join(', ');
+  });
+
+  await check('hello.log: runs asked for on connect, after LOGGED and on Refresh; the table fills', async () => {
+    await until('runs sent on connect', () => sent(0, 'runs').length === 1);
+    const rows = page.locator('#runs-table tbody tr');
+    await until('3 rows', async () => (await rows.count()) === 3);
+    const table = await page.evaluate(() => [...document.querySelectorAll('#runs-table tbody tr')].map((tr) =>
+      ({vessel: tr.dataset.vessel, run: tr.dataset.run, cells: [...tr.cells].map((td) => td.textContent)})));
+    // Newest first: the server sends the newest last.
+    expect(table.map((r) => r.vessel + '/' + r.run).join(' ') === 'boat2/7 boat1/2 boat1/1', 'row order ' + JSON.stringify(table));
+    const want = {
+      'boat1/1': ['boat1', '1', 'waves', 'realtime', 'DOCKED', '39.9', '400', '✓', 'Replay'],
+      'boat1/2': ['boat1', '2', 'calm', 'lockstep', 'TIMEOUT', '600.0', '6000', '✗', 'Replay'],
+      'boat2/7': ['boat2', '7', 'calm', 'realtime', '–', '–', '–', '–', 'Replay'],
+    };
+    for (const r of table) {
+      expect(JSON.stringify(r.cells) === JSON.stringify(want[r.vessel + '/' + r.run]), 'row ' + JSON.stringify(r));
+    }
+    expect(await page.locator('#runs-table tr[data-vessel=boat1][data-run="1"] button.replay-btn').isEnabled(), 'Replay disabled');
+    expect((await page.locator('#runs-status').textContent()).includes('fake-harbour.db'), 'status without the log');
+    broadcast({type: 'event', vessel: 'boat1', run_id: 1, kind: 'LOGGED', t: 39.9, step: 400, origin: 'logger', reason: ''});
+    await until('runs sent after LOGGED', () => sent(0, 'runs').length === 2);
+    // A burst of LOGGED (a campaign) is one more request a second later, not one each.
+    for (let k = 2; k <= 6; k += 1) broadcast({type: 'event', vessel: 'boat1', run_id: k, kind: 'LOGGED', t: 1, step: 10, origin: 'logger', reason: ''});
+    await until('one runs request after the burst', () => sent(0, 'runs').length === 3, 3000);
+    await sleep(300);
+    expect(sent(0, 'runs').length === 3, `${sent(0, 'runs').length - 2} runs requests after 5 LOGGED events`);
+    expect((await page.locator('#st-outcome').getAttribute('data-kind')) !== 'LOGGED', 'LOGGED shown as an outcome');
+    await page.locator('#runs-refresh').click();
+    await until('runs sent on Refresh', () => sent(0, 'runs').length === 4);
+    return table.map((r) => r.cells.slice(0, 8).join(' ')).join('; ');
+  });
+
+  await check('hello.log null: the runs panel says "no log" and its buttons are disabled', async () => {
+    hello_log = null;
+    const id = clients.length;
+    const p3 = await context.newPage();
+    try {
+      p3.on('pageerror', (e) => page_errors.push('page 3: ' + e));
+      await p3.goto(base);
+      await until('page 3 connected', () => p3.locator('#conn').getAttribute('data-state').then((st) => st === 'open'));
+      const status = await until('no log text', async () => {
+        const t = await p3.locator('#runs-status').textContent();
+        return t.includes('no log (start the dashboard with --db FILE)') && t;
+      });
+      expect(await p3.locator('#runs-refresh').isDisabled(), 'Refresh enabled without a log');
+      await sleep(300);
+      expect(clients.length > id && sent(id, 'runs').length === 0, 'runs asked for without a log');
+      return status;
+    } finally {
+      hello_log = 'fake-harbour.db';
+      await p3.close();
+      await page.bringToFront();
+    }
+  });
+
+  // The replay as drawn: index, pose and canvas position from the map's data attributes.
+  const replay_read = () => page.evaluate(() => {
+    const d = document.getElementById('map').dataset;
+    return {index: Number(d.replayIndex), x: Number(d.replayX), y: Number(d.replayY), psi: Number(d.replayPsi),
+      px: Number(d.replayPx), py: Number(d.replayPy), now_ms: performance.now(), has: d.replayIndex !== undefined};
+  });
+  const n_replay = replay_sample.t.length;
+  await check('Replay asks for the run and its answer enters replay mode', async () => {
+    await page.locator('#runs-table tr[data-vessel=boat1][data-run="1"] button.replay-btn').click();
+    const m = await until('replay message', () => sent(0, 'replay')[0]);
+    expect(m.msg.vessel === 'boat1' && m.msg.run_id === 1 && Object.keys(m.msg).length === 3, 'replay message ' + JSON.stringify(m.msg));
+    await until('replay mode', async () => (await page.locator('body').getAttribute('data-replay')) === 'on');
+    expect(await page.locator('#replay-controls').isVisible(), 'replay controls hidden');
+    expect(Number(await page.locator('#replay-seek').getAttribute('max')) === n_replay - 1, 'seek range not 0..n-1');
+    expect((await page.locator('#replay-time').textContent()) === 't = 0.0 s / 39.9 s', 'time ' + (await page.locator('#replay-time').textContent()));
+    expect((await page.locator('#replay-speed').inputValue()) === '1', 'speed not 1');
+    expect((await page.locator('#replay-play').textContent()) === 'Play' &&
+      (await page.locator('#replay-play').getAttribute('aria-pressed')) === 'false', 'play button not at Play');
+    await sleep(100);
+    const a = await replay_read();
+    expect(a.index === 0 && Math.abs(a.x - replay_sample.x[0]) < 1e-3 && Math.abs(a.y - replay_sample.y[0]) < 1e-3 &&
+      Math.abs(a.psi - replay_sample.psi[0]) < 1e-4, 'replay at ' + JSON.stringify(a));
+    // The replay boat is painted where the page says, in the replay colour (purple).
+    const pixel = await page.evaluate(([px, py]) => {
+      const c = document.getElementById('map'), d = window.devicePixelRatio || 1;
+      return Array.from(c.getContext('2d').getImageData(Math.round(px * d), Math.round(py * d), 1, 1).data);
+    }, [a.px, a.py]);
+    expect(pixel[3] === 255 && pixel[0] > 110 && pixel[1] < 100 && pixel[2] > 140, 'no replay-coloured pixel at the boat: ' + pixel);
+    expect((await page.locator('#map').getAttribute('data-wave-dir')) === '194.8', 'the replay\'s waves not shown');
+    const d0 = Math.hypot(replay_sample.x[0] - 75, replay_sample.y[0] - 35);
+    expect(Math.abs(parseFloat(await page.locator('#st-dist').textContent()) - d0) < 0.06, 'distance not the replay\'s');
+    expect((await page.locator('#st-outcome').textContent()).startsWith('DOCKED'), 'outcome not the logged one');
+    expect((await page.locator('#runs-table tr[data-vessel=boat1][data-run="1"]').getAttribute('aria-current')) === 'true',
+      'replayed row not marked');
+    return `boat at (${a.x}, ${a.y}) m, drawn at (${a.px}, ${a.py}) px`;
+  });
+
+  await check('seeking and stepping move the replayed sample', async () => {
+    await page.locator('#replay-seek').focus();
+    await page.keyboard.press('End');
+    await until('last sample', async () => (await replay_read()).index === n_replay - 1);
+    const a = await replay_read(), last = n_replay - 1;
+    expect(Math.abs(a.x - replay_sample.x[last]) < 1e-3 && Math.abs(a.y - replay_sample.y[last]) < 1e-3 &&
+      Math.abs(a.psi - replay_sample.psi[last]) < 1e-4, `at (${a.x}, ${a.y}), the last sample is (${replay_sample.x[last]}, ${replay_sample.y[last]})`);
+    expect((await page.locator('#replay-time').textContent()) === 't = 39.9 s / 39.9 s', 'time at the end');
+    expect((await page.locator('#st-time').textContent()) === '39.9 s', 'elapsed not the sample\'s');
+    await page.keyboard.press('ArrowLeft');
+    await until('one back by arrow', async () => (await replay_read()).index === last - 1);
+    await page.locator('#map').focus();
+    await page.keyboard.press(',');
+    await until('one back by ,', async () => (await replay_read()).index === last - 2);
+    await page.keyboard.press('.');
+    await until('one on by .', async () => (await replay_read()).index === last - 1);
+    // The logged commands up to the sample are on the plots: the whole run so far, under 60 s.
+    const logged = Number(await page.locator('#plot-rudder').getAttribute('data-samples-logged'));
+    expect(logged === last, `${logged} logged samples plotted, expected samples 0..${last - 1}`);
+    return `last sample (${a.x}, ${a.y}) m`;
+  });
+
+  await check('Play at 10× advances the replay about 100 samples a second and stops at the end', async () => {
+    await page.locator('#replay-speed').selectOption('10');
+    await page.locator('#replay-seek').focus();
+    await page.keyboard.press('Home');
+    await until('first sample', async () => (await replay_read()).index === 0);
+    await page.locator('#replay-play').click();
+    expect((await page.locator('#replay-play').getAttribute('aria-pressed')) === 'true' &&
+      (await page.locator('#replay-play').textContent()) === 'Pause', 'play button not at Pause');
+    await sleep(200);
+    const a = await replay_read();
+    await sleep(1000);
+    const b = await replay_read();
+    // 10 logged seconds per wall second at 0.1 s per sample.
+    const rate = (b.index - a.index) / ((b.now_ms - a.now_ms) / 1000);
+    expect(rate > 60 && rate < 140, `replay advanced ${b.index - a.index} samples in ${(b.now_ms - a.now_ms).toFixed(0)} ms, ${rate.toFixed(0)} a second`);
+    await page.locator('#replay-play').click();
+    const c = await replay_read();
+    await sleep(300);
+    expect((await replay_read()).index === c.index && (await page.locator('#replay-play').getAttribute('aria-pressed')) === 'false',
+      'Pause did not stop it');
+    // Space on the map plays and pauses too.
+    await page.locator('#map').focus();
+    await page.keyboard.press(' ');
+    await until('Space plays', async () => (await page.locator('#replay-play').getAttribute('aria-pressed')) === 'true');
+    await page.keyboard.press(' ');
+    await until('Space pauses', async () => (await page.locator('#replay-play').getAttribute('aria-pressed')) === 'false');
+    // At 50× the rest of the run takes under a second; then it stops and shows Play.
+    await page.locator('#replay-speed').selectOption('50');
+    await page.locator('#replay-play').click();
+    await until('the end', async () => (await replay_read()).index === n_replay - 1 &&
+      (await page.locator('#replay-play').textContent()) === 'Play', 3000);
+    expect((await page.locator('#replay-play').getAttribute('aria-pressed')) === 'false', 'still pressed at the end');
+    return `${rate.toFixed(0)} samples/s at 10× (expected 100)`;
+  });
+
+  await check('Back to live leaves replay mode', async () => {
+    await page.locator('#replay-close').click();
+    await until('live', async () => (await page.locator('body').getAttribute('data-replay')) === 'off');
+    expect(!(await page.locator('#replay-controls').isVisible()), 'replay controls still shown');
+    const attrs = await page.evaluate(() => Object.keys(document.getElementById('map').dataset).filter((k) => k.startsWith('replay')));
+    expect(attrs.length === 0, 'replay attributes left: ' + attrs.join(', '));
+    const x0 = Number(await page.locator('#map').getAttribute('data-boat-x'));
+    await until('the live boat drawn again', async () => Number(await page.locator('#map').getAttribute('data-boat-x')) > x0);
+    expect((await page.locator('#map').getAttribute('data-wave-dir')) === null, 'the replay\'s waves left in live calm water');
+    expect((await page.locator('#runs-table tr[aria-current]').count()) === 0, 'a row still marked replayed');
   });
 
   await check('zoom keys and follow toggle', async () => {
@@ -363,7 +630,10 @@ async function main() {
 
   if (shots) {
     fs.mkdirSync(shots, {recursive: true});
+    broadcast({type: 'run', vessel: 'boat1', run_id: 1, condition: 'waves', mode: 'realtime', warp: 1, x0: 10, y0: 0, psi0: 0.35,
+      commander: 'dashboard', waves: replay_waves});
     await page.getByRole('button', {name: 'Fit boat and berth (0 key)'}).click();
+    await page.evaluate(() => window.scrollTo(0, 0));
     await sleep(200);
     await page.screenshot({path: path.join(shots, 'dashboard-live.png')});
     await page.emulateMedia({colorScheme: 'dark'});
@@ -375,6 +645,16 @@ async function main() {
     await sleep(200);
     await page2.screenshot({path: path.join(shots, 'dashboard-tablet.png'), fullPage: true});
     await page.bringToFront();
+    // A replay two thirds through, at 1× (paused for the picture).
+    clients[0].send(JSON.stringify(fake_replay('boat1', 1)));
+    await until('replay mode', async () => (await page.locator('body').getAttribute('data-replay')) === 'on');
+    await page.locator('#replay-speed').selectOption('1');
+    await page.locator('#replay-seek').fill(String(Math.round(n_replay * 2 / 3)));
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await sleep(300);
+    await page.screenshot({path: path.join(shots, 'dashboard-replay.png'), fullPage: true});
+    await page.locator('#replay-close').click();
+    await until('live', async () => (await page.locator('body').getAttribute('data-replay')) === 'off');
   }
 
   await check('malformed server messages are ignored without a script error', async () => {
@@ -390,6 +670,48 @@ async function main() {
     }
     await sleep(300);
     expect((await page.locator('#map').getAttribute('data-boat-x')) === x0, 'a malformed state moved the boat');
+    expect(page_errors.length === 0, 'page errors: ' + page_errors.join('; '));
+  });
+
+  await check('malformed run, runs and replay messages are ignored without a script error', async () => {
+    const ws = clients[0];
+    const rows_before = await page.locator('#runs-table tbody tr').count();
+    for (const m of [
+      {type: 'run'}, {type: 'run', vessel: 5, waves: {direction_rad: 1}}, {type: 'run', vessel: 'boat1', run_id: 'x', waves: 'high'},
+      {type: 'run', vessel: 'boat1', run_id: null, warp: 'fast', waves: {model: 3, direction_rad: '1', amplitude_m: null}},
+      {type: 'run', vessel: 'boat1', waves: []},
+      {type: 'runs'}, {type: 'runs', runs: 'all'}, {type: 'runs', runs: {vessel: 'boat1'}}, {type: 'runs', runs: null},
+      {type: 'replay'}, {type: 'replay', vessel: 'boat1', run_id: 1}, {type: 'replay', vessel: 'boat1', run_id: 1, t: 'x'},
+      {type: 'replay', vessel: 'boat1', run_id: 1, t: [0, 0.1], x: [1], y: [1, 2], psi: [0, 0]},
+      {type: 'replay', vessel: 'boat1', run_id: 1, t: [0, 0.1], x: [1, 2], y: [1, 2], psi: null},
+      {type: 'replay', vessel: 'boat1', run_id: 1, t: [0, 0.1], x: [1, 2], y: [1, 2], psi: [0, 0], rudder: [0]},
+      {type: 'replay', vessel: 'boat1', run_id: 1, t: [null, 'a'], x: [1, 2], y: [1, 2], psi: [0, 0]},
+      {type: 'replay', vessel: 'boat1', run_id: 1, t: [], x: [], y: [], psi: []},
+      {type: 'replay', vessel: null, run_id: 1, t: [0], x: [1], y: [1], psi: [0]},
+      {type: 'replay', vessel: 'boat1', run_id: '1', t: [0], x: [1], y: [1], psi: [0]},
+    ]) ws.send(JSON.stringify(m));
+    await sleep(300);
+    expect((await page.locator('body').getAttribute('data-replay')) === 'off', 'a malformed replay was loaded');
+    expect((await page.locator('#runs-table tbody tr').count()) === rows_before, 'a malformed runs answer changed the table');
+    expect((await page.locator('#map').getAttribute('data-wave-dir')) === null, 'a malformed run drew waves');
+    // Bad rows are left out, bad fields shown as –.
+    ws.send(JSON.stringify({type: 'runs', log: 'x.db', runs: [null, 1, 'a', [], {vessel: 'boat1'}, {vessel: 'boat1', run_id: '3'},
+      {vessel: 'boat3', run_id: 9, condition: 4, outcome: 5, time_s: '1', steps: null, complete: 'yes', x0: 'a'}]}));
+    await until('one good row', async () => (await page.locator('#runs-table tbody tr').count()) === 1);
+    const cells = await page.locator('#runs-table tr[data-vessel=boat3][data-run="9"] td').allTextContents();
+    expect(JSON.stringify(cells) === JSON.stringify(['boat3', '9', '–', '–', '–', '–', '–', '–', 'Replay']), 'row ' + JSON.stringify(cells));
+    // A replay with some bad samples: they are dropped (a null x, a string psi, t going back).
+    const r = fake_replay('boat1', 1);
+    r.x[5] = null; r.psi[6] = 'north'; r.t[10] = 0.2; r.rudder[20] = 'hard'; r.rpm = null; r.goal = {x: 'a'}; r.waves = {model: 'regular'};
+    ws.send(JSON.stringify(r));
+    await until('replay mode', async () => (await page.locator('body').getAttribute('data-replay')) === 'on');
+    expect(Number(await page.locator('#replay-seek').getAttribute('max')) === n_replay - 4, 'bad samples not dropped: max ' +
+      (await page.locator('#replay-seek').getAttribute('max')));
+    expect((await page.locator('#st-dist').textContent()) === '–', 'a distance without a goal');
+    await page.locator('#replay-play').click();
+    await sleep(300);
+    await page.keyboard.press('Escape');
+    await until('live', async () => (await page.locator('body').getAttribute('data-replay')) === 'off');
     expect(page_errors.length === 0, 'page errors: ' + page_errors.join('; '));
   });
 
