@@ -68,7 +68,9 @@ int main(int argc, char** argv)
             "directory of the page (default: the installed one)",
             cxxopts::value<std::string>()->default_value(""))("watch-commands",
             "also show every commander's ShipCommands (costs a lockstep run about a quarter of "
-            "its speed; without it: the dashboard's own and the shadows')")("db",
+            "its speed; without it: the dashboard's own and the shadows')")("watch-states",
+            "also read ShipState itself, for producers that publish no state view (every "
+            "lockstep step is then sent to the dashboard too)")("db",
             "SQLite log for the runs table and replays (read-only; the logger may be writing it)",
             cxxopts::value<std::string>()->default_value(""));
         harbour::node::add_name_flag(options,
@@ -88,6 +90,7 @@ int main(int argc, char** argv)
         }
         opt.ship = harbour::node::load_ship(flags.config);
         opt.watch_commands = result.count("watch-commands") > 0;
+        opt.watch_states = result.count("watch-states") > 0;
         const auto [addr, port] = parse_http(result["http"].as<std::string>());
         opt.http.address = addr;
         opt.http.port = port;

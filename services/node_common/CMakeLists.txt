@@ -2,6 +2,6 @@
 # and serve() (harbour/node/serve.hpp: signals, run, clean-shutdown line).
 # convert.hpp is the DDS edge (IDL types ⇄ the run protocol's types) and presence.hpp the
 # readiness handshake every node takes part in.
-harbour_add_library(node SOURCES src/service_main.cpp src/convert.cpp src/presence.cpp src/outlet.cpp
+harbour_add_library(node SOURCES src/service_main.cpp src/convert.cpp src/presence.cpp src/outlet.cpp src/state_view.cpp
   DEPS harbour::common harbour::config harbour::dds harbour::dynamics harbour::protocol
        cxxopts::cxxopts spdlog::spdlog)

@@ -108,12 +108,14 @@ struct dashboard_node::impl {
     dashboard_options opt;
     dds::node n;
     dds::topic<harbour_msg_ShipState> t_state;
+    dds::topic<harbour_msg_ShipState> t_view;
     dds::topic<harbour_msg_ShipCommand> t_command;
     dds::topic<harbour_msg_ShipCommand> t_shadow;
     dds::topic<harbour_msg_RunEvent> t_event;
     dds::topic<harbour_msg_DockingGoal> t_goal;
     dds::topic<harbour_msg_RunControl> t_control;
-    dds::reader<harbour_msg_ShipState> r_state;
+    dds::reader<harbour_msg_ShipState> r_state; // the state view
+    std::optional<dds::reader<harbour_msg_ShipState>> r_full; // ShipState, --watch-states only
     std::optional<dds::reader<harbour_msg_ShipCommand>> r_command; // --watch-commands only
     dds::reader<harbour_msg_ShipCommand> r_shadow;
     dds::reader<harbour_msg_RunEvent> r_event;
@@ -123,7 +125,7 @@ struct dashboard_node::impl {
     dds::writer<harbour_msg_DockingGoal> w_goal;
     dds::writer<harbour_msg_RunControl> w_control;
     dds::read_condition c_state, c_shadow, c_event, c_goal, c_control;
-    std::optional<dds::read_condition> c_command;
+    std::optional<dds::read_condition> c_command, c_full;
     node::presence_link presence;
     std::unique_ptr<http_server> http;
     dashboard_counters count;
@@ -160,12 +162,13 @@ struct dashboard_node::impl {
         : opt(std::move(o))
         , n(opt.domain)
         , t_state(n.pp())
+        , t_view(n.pp(), dds::state_view_topic_name)
         , t_command(n.pp())
         , t_shadow(n.pp(), dds::shadow_command_topic_name)
         , t_event(n.pp())
         , t_goal(n.pp())
         , t_control(n.pp())
-        , r_state(n.pp(), t_state, dds::qos::monitor())
+        , r_state(n.pp(), t_view, dds::qos::monitor())
         , r_shadow(n.pp(), t_shadow, dds::qos::monitor())
         , r_event(n.pp(), t_event, dds::qos::events())
         , r_goal(n.pp(), t_goal, dds::qos::latched())
@@ -188,9 +191,17 @@ struct dashboard_node::impl {
         // thousands of samples a second would otherwise wake this process as often and take
         // CPU from the plant and its commander. The monitor readers keep the newest 8 per vessel.
         n.on_trigger(c_state, [this] {
-            take_states();
+            take_states(r_state);
             n.pause(c_state, clock::now() + batch);
         });
+        if (opt.watch_states) {
+            r_full.emplace(n.pp(), t_state, dds::qos::monitor());
+            c_full.emplace(*r_full);
+            n.on_trigger(*c_full, [this] {
+                take_states(*r_full);
+                n.pause(*c_full, clock::now() + batch);
+            });
+        }
         if (opt.watch_commands) {
             r_command.emplace(n.pp(), t_command, dds::qos::monitor());
             c_command.emplace(*r_command);
@@ -308,10 +319,10 @@ struct dashboard_node::impl {
 
     void seen_run(vessel& v, std::uint32_t run) { v.max_run = std::max(v.max_run, run); }
 
-    void take_states()
+    void take_states(dds::reader<harbour_msg_ShipState>& r)
     {
         const auto now = clock::now();
-        r_state.take_each([&](const harbour_msg_ShipState& m, const dds_sample_info_t&) {
+        r.take_each([&](const harbour_msg_ShipState& m, const dds_sample_info_t&) {
             ++count.states_in;
             auto& v = vessels[std::string(dds::get_string(m.vessel_id))];
             seen_run(v, m.run_id);

@@ -13,6 +13,7 @@
 #include "harbour/nmea/reader.hpp"
 #include "harbour/node/convert.hpp"
 #include "harbour/node/presence.hpp"
+#include "harbour/node/state_view.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -95,6 +96,7 @@ struct nav_node::impl {
     dds::writer<harbour_msg_ShipState> w_state;
     dds::read_condition c_control, c_event;
     node::presence_link presence;
+    node::state_view view; // the watchers' copy of ShipState
 
     nmea::reader reader;
     nav::sentence_mapper mapper{nav::time_source::receive};
@@ -142,6 +144,7 @@ struct nav_node::impl {
         , c_control(r_control)
         , c_event(r_event)
         , presence(n, opt.name, protocol::role_bit(protocol::role::nav), opt.vessel)
+        , view(n)
         , est(nav::local_frame(opt.origin), settings_of(opt))
         // A 1 Hz receiver's bursts are up to a second apart; a second more than the staleness
         // tells a dead source from that.
@@ -480,6 +483,7 @@ struct nav_node::impl {
         harbour_msg_ShipState m{};
         node::to_wire(s, m);
         n.send(w_state, m);
+        view.offer(m);
         ++counts.states;
         counts.states_with_pose += e.pose.valid ? 1 : 0;
     }

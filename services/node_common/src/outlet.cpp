@@ -42,6 +42,7 @@ void outlet::publish(const protocol::actions& a) const
     // The samples of one call leave together: each writer is flushed once, at the end (with
     // write batching on, several vessels' states go out in one datagram per reader).
     bool used[6] = {false, false, false, false, false, false};
+    bool ended = false; // a run ended: the view gets the last states once all are written
     for (const auto& act : a.list()) {
         std::visit(
             [&](const auto& x) {
@@ -53,6 +54,9 @@ void outlet::publish(const protocol::actions& a) const
                     to_wire(x, m);
                     n->send_unflushed(need(state, "ShipState"), m);
                     used[0] = true;
+                    if (view != nullptr) {
+                        view->offer(m);
+                    }
                 } else if constexpr (std::is_same_v<T, protocol::command_sample>) {
                     harbour_msg_ShipCommand m;
                     to_wire(x, m);
@@ -68,6 +72,10 @@ void outlet::publish(const protocol::actions& a) const
                     to_wire(x, m);
                     n->send_unflushed(need(event, "RunEvent"), m);
                     used[3] = true;
+                    if (x.kind != protocol::event_kind::started
+                        && x.kind != protocol::event_kind::logged) {
+                        ended = true;
+                    }
                 } else if constexpr (std::is_same_v<T, protocol::run_control>) {
                     harbour_msg_RunControl m;
                     to_wire(x, m);
@@ -81,6 +89,13 @@ void outlet::publish(const protocol::actions& a) const
                 }
             },
             act);
+    }
+    if (ended && view != nullptr) {
+        for (const auto& act : a.list()) {
+            if (const auto* e = std::get_if<protocol::run_event>(&act)) {
+                view->flush(e->vessel);
+            }
+        }
     }
     const dds::entity* writers[6] = {state, command, wave, event, control, goal};
     for (int i = 0; i < 6; ++i) {

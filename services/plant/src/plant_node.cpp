@@ -9,6 +9,7 @@
 #include "harbour/node/convert.hpp"
 #include "harbour/node/outlet.hpp"
 #include "harbour/node/presence.hpp"
+#include "harbour/node/state_view.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -52,6 +53,8 @@ struct plant_node::impl {
     dds::read_condition c_control, c_command, c_wave, c_event;
     node::presence_link presence;
     node::outlet out;
+    // Watchers' copy of ShipState (none when the states come from harbour-nav).
+    std::optional<node::state_view> view;
     // Everything below is used under the node's lock.
     protocol::plant_counters counters;
     std::vector<std::unique_ptr<protocol::plant_vessel>> vessels;
@@ -104,6 +107,10 @@ struct plant_node::impl {
             // Readers that connect between runs are taken in here (send() does it during runs).
             n.on_timer([this](clock::time_point) { nmea->poll(); },
                 [] { return clock::now() + std::chrono::milliseconds(200); });
+        }
+        if (!opt.receiver) {
+            view.emplace(n);
+            out.view = &*view;
         }
 
         presence.add(ep::state_writer, w_state);

@@ -43,6 +43,12 @@ inline constexpr const char* truth_topic_name = "harbour_ShipStateTruth";
 // command, and relays it as the real one when that commander is handed the boat.
 inline constexpr const char* shadow_command_topic_name = "harbour_ShipCommandShadow";
 
+// A low-rate copy of ShipState for people watching (the dashboard): the ShipState type on a topic
+// of its own, at most one state per vessel per view period plus the last state of each run
+// (node::state_view). A watcher reading ShipState itself would be sent every lockstep step,
+// thousands a second, each one more send on the lockstep's critical path.
+inline constexpr const char* state_view_topic_name = "harbour_ShipStateView";
+
 // Copies s into a bounded IDL string field (char[N]). Throws std::length_error if it does not
 // fit (N−1 characters), rather than truncating a key silently.
 template <std::size_t N> void set_string(char (&field)[N], std::string_view s)

@@ -1,6 +1,7 @@
 #pragma once
 // harbour-dashboard's node (docs/dashboard.md): watches the runs on the DDS domain with the
-// monitor QoS (it never holds a writer back) and pushes them to the pages over WebSocket, at
+// monitor QoS (it never holds a writer back), their states from the producers' low-rate state
+// view, and pushes them to the pages over WebSocket, at
 // most once per push period per vessel (the newest state wins); takes manual commands,
 // take-overs and run control from the pages. In manual mode it is the run's commander: it
 // publishes ShipCommand (COMMANDER_MANUAL) at a fixed rate with the latest slider values and
@@ -34,6 +35,10 @@ struct dashboard_options {
     // shadows'). Off by default: a monitor reader on ShipCommand slows a lockstep run by a
     // quarter or more (docs/dashboard.md, "Cost on a lockstep run").
     bool watch_commands = false;
+    // Also read ShipState itself, not only the state view the plant and harbour-nav publish
+    // (node::state_view): for a producer that publishes no view. Off by default for the same
+    // reason: every lockstep step would be sent to the dashboard too.
+    bool watch_states = false;
     // The SQLite log the runs table and replays read (read-only; the logger may be writing it).
     // Empty: no log, the pages are told so and runs/replay requests are refused.
     std::string db_path;

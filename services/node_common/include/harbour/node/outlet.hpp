@@ -5,6 +5,7 @@
 
 #include "harbour/dds/messages.hpp"
 #include "harbour/dds/node.hpp"
+#include "harbour/node/state_view.hpp"
 #include "harbour/protocol/types.hpp"
 
 namespace harbour::node {
@@ -17,6 +18,9 @@ struct outlet {
     const dds::writer<harbour_msg_RunEvent>* event = nullptr;
     const dds::writer<harbour_msg_RunControl>* control = nullptr;
     const dds::writer<harbour_msg_DockingGoal>* goal = nullptr;
+    // When set, every ShipState also goes to the watchers' view, and a run's end sends its last
+    // state there.
+    state_view* view = nullptr;
 
     // Under the node's lock.
     void publish(const protocol::actions& a) const;
