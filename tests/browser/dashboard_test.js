@@ -707,7 +707,9 @@ async function main() {
     await until('replay mode', async () => (await page.locator('body').getAttribute('data-replay')) === 'on');
     expect(Number(await page.locator('#replay-seek').getAttribute('max')) === n_replay - 4, 'bad samples not dropped: max ' +
       (await page.locator('#replay-seek').getAttribute('max')));
-    expect((await page.locator('#st-dist').textContent()) === '–', 'a distance without a goal');
+    // The status is drawn with the next frame after the replay loaded.
+    expect(await until('no distance without a goal', async () => (await page.locator('#st-dist').textContent()) === '–', 1000)
+      .catch(() => false), 'a distance without a goal');
     await page.locator('#replay-play').click();
     await sleep(300);
     await page.keyboard.press('Escape');

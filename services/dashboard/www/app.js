@@ -85,6 +85,7 @@ function connect() {
     setTimeout(connect, 1000);
   };
   socket.onmessage = (ev) => {
+    schedule();
     let msg;
     try { msg = JSON.parse(ev.data); } catch (e) { return; }
     if (msg && typeof msg === 'object') handle(msg);
@@ -668,7 +669,22 @@ function to_world(px, py) {
   return [view.cx - (py - h / 2) / view.scale, view.cy + (px - w / 2) / view.scale];
 }
 
-function css(name) { return getComputedStyle(document.documentElement).getPropertyValue(name).trim(); }
+// Colours from the style sheet, read once per colour scheme: getComputedStyle on every draw would
+// make the browser recompute the page's style each frame.
+const css_cache = new Map();
+window.matchMedia('(prefers-color-scheme: dark)').addEventListener('change', () => { css_cache.clear(); schedule(); });
+function css(name) {
+  let v = css_cache.get(name);
+  if (v === undefined) {
+    v = getComputedStyle(document.documentElement).getPropertyValue(name).trim();
+    css_cache.set(name, v);
+  }
+  return v;
+}
+// DOM writes of the per-frame paths only when the value changed, so an unchanged panel is not
+// laid out and painted again.
+function set_text(el, text) { if (el.textContent !== text) el.textContent = text; }
+function set_data(el, key, value) { if (el.dataset[key] !== value) el.dataset[key] = value; }
 
 function fit_canvas(c) {
   const dpr = window.devicePixelRatio || 1;
@@ -747,7 +763,7 @@ function draw_map(now) {
   if (b) {
     draw_berth(g, b);
     const [bpx, bpy] = to_screen(b.x, b.y);
-    c.dataset.berthPx = bpx.toFixed(1); c.dataset.berthPy = bpy.toFixed(1);
+    set_data(c, 'berthPx', bpx.toFixed(1)); set_data(c, 'berthPy', bpy.toFixed(1));
   } else {
     delete c.dataset.berthPx; delete c.dataset.berthPy;
   }
@@ -759,11 +775,11 @@ function draw_map(now) {
   const waves = r ? r.waves : info ? info.waves : null;
   if (waves) {
     draw_waves(g, waves);
-    c.dataset.waveDir = compass_deg(waves.direction_rad, 1);
+    set_data(c, 'waveDir', compass_deg(waves.direction_rad, 1));
   } else {
     delete c.dataset.waveDir;
   }
-  c.dataset.scale = view.scale.toFixed(3);
+  set_data(c, 'scale', view.scale.toFixed(3));
 }
 
 // The tolerance box is ±tolerance·|x_T| north and ±tolerance·|y_T| east, and the berth outline is
@@ -805,9 +821,9 @@ function draw_live_vessels(g, c, now) {
     g.fillStyle = css('--fg');
     g.fillText(name + (stale ? ' (stale, ' + fmt_age(vessel_age_s(v, now)) + ' old)' : ''), px + 10, py - 10);
     if (name === model.selected) {
-      c.dataset.boatX = s.x.toFixed(3); c.dataset.boatY = s.y.toFixed(3); c.dataset.boatPsi = s.psi.toFixed(4);
-      c.dataset.boatPx = px.toFixed(1); c.dataset.boatPy = py.toFixed(1);
-      c.dataset.trail = String(v.trail.length);
+      set_data(c, 'boatX', s.x.toFixed(3)); set_data(c, 'boatY', s.y.toFixed(3)); set_data(c, 'boatPsi', s.psi.toFixed(4));
+      set_data(c, 'boatPx', px.toFixed(1)); set_data(c, 'boatPy', py.toFixed(1));
+      set_data(c, 'trail', String(v.trail.length));
     }
   }
 }
@@ -879,10 +895,10 @@ function update_lists(now) {
     let li = ui.vessels.children[i];
     if (!li) { li = document.createElement('li'); ui.vessels.appendChild(li); }
     const v = model.vessels.get(name), age = vessel_age_s(v, now);
-    li.dataset.vessel = name;
-    li.dataset.stale = String(age > stale_after_s);
-    li.dataset.age = Number.isFinite(age) ? age.toFixed(2) : '';
-    li.textContent = name + ': ' + (v.state ? v.state.source || '' : '') + ', age ' + fmt_age(age);
+    set_data(li, 'vessel', name);
+    set_data(li, 'stale', String(age > stale_after_s));
+    set_data(li, 'age', Number.isFinite(age) ? age.toFixed(2) : '');
+    set_text(li, name + ': ' + (v.state ? v.state.source || '' : '') + ', age ' + fmt_age(age));
   });
 
   const out = document.getElementById('st-outcome');
@@ -891,16 +907,16 @@ function update_lists(now) {
     // The replay at its current sample, and the outcome it logged.
     const i = r.index;
     show_docking({x: r.x[i], y: r.y[i], psi: r.psi[i], t: r.t[i]}, r.goal);
-    out.textContent = (r.outcome || 'no outcome') + ' (logged)';
-    out.dataset.kind = r.outcome || '';
+    set_text(out, (r.outcome || 'no outcome') + ' (logged)');
+    set_data(out, 'kind', r.outcome || '');
   } else {
     const v = model.vessels.get(model.selected);
     if (v && v.state) show_docking(v.state, model.goal);
     const ev = model.outcome.get(model.selected);
-    out.textContent = ev ? ev.kind + (ev.reason ? ' (' + ev.reason + ')' : '') + (finite(ev.t) ? ' at ' + ev.t.toFixed(1) + ' s' : '') : 'running';
-    out.dataset.kind = ev ? ev.kind : '';
+    set_text(out, ev ? ev.kind + (ev.reason ? ' (' + ev.reason + ')' : '') + (finite(ev.t) ? ' at ' + ev.t.toFixed(1) + ' s' : '') : 'running');
+    set_data(out, 'kind', ev ? ev.kind : '');
   }
-  for (const el of document.querySelectorAll('#mode input')) el.disabled = !model.selected;
+  for (const el of document.querySelectorAll('#mode input')) if (el.disabled !== !model.selected) el.disabled = !model.selected;
 
   // The selected vessel's newest run, as its START said.
   const info = model.run_info.get(model.selected);
@@ -916,13 +932,13 @@ function show_docking(s, b) {
     const dist = Math.hypot(s.x - b.x, s.y - b.y);
     let e = (s.psi - b.psi) / deg;
     e = ((e + 180) % 360 + 360) % 360 - 180;
-    document.getElementById('st-dist').textContent = dist.toFixed(1) + ' m';
-    document.getElementById('st-head').textContent = (e > 0 ? '+' : '') + e.toFixed(1) + '°';
+    set_text(document.getElementById('st-dist'), dist.toFixed(1) + ' m');
+    set_text(document.getElementById('st-head'), (e > 0 ? '+' : '') + e.toFixed(1) + '°');
   } else {
-    document.getElementById('st-dist').textContent = '–';
-    document.getElementById('st-head').textContent = '–';
+    set_text(document.getElementById('st-dist'), '–');
+    set_text(document.getElementById('st-head'), '–');
   }
-  document.getElementById('st-time').textContent = finite(s.t) ? s.t.toFixed(1) + ' s' : '–';
+  set_text(document.getElementById('st-time'), finite(s.t) ? s.t.toFixed(1) + ' s' : '–');
 }
 
 // ---------- command plots ----------
@@ -977,17 +993,37 @@ function draw_plots() {
   draw_plot(ui.plot_rpm, series, colours, t_end, 'rpm', 1, 0, 2000, '');
 }
 
+// The page draws only when something changed — a message, an input, a resize, a replay playing —
+// and otherwise 4 times a second, so that the data ages and staleness stay current. A frame is
+// asked for only then (not at every display refresh), so a page left open beside a lockstep
+// campaign on a small machine draws about 20 frames a second (the server's push rate) and leaves
+// the campaign its CPU.
+let dirty = true;
+let frame_asked = false;
+const idle_redraw_ms = 250;
+function schedule() {
+  dirty = true;
+  if (!frame_asked) { frame_asked = true; requestAnimationFrame(frame); }
+}
+for (const type of ['pointerdown', 'pointermove', 'pointerup', 'wheel', 'keydown', 'input', 'change', 'click', 'resize']) {
+  window.addEventListener(type, schedule, {capture: true, passive: true});
+}
+setInterval(schedule, idle_redraw_ms);
+
 function frame() {
+  frame_asked = false;
+  if (!dirty) return;
+  dirty = false;
   const now = performance.now();
   tick_replay(now);
   draw_map(now);
   update_lists(now);
   draw_plots();
-  requestAnimationFrame(frame);
+  if (model.replay && model.replay.playing) schedule();
 }
 
 show_slider_values();
 set_mode('ann', false);
 set_replay_playing(false);
 connect();
-requestAnimationFrame(frame);
+schedule();
