@@ -284,19 +284,25 @@ async function main() {
     expect((await li1.getAttribute('data-stale')) === 'false', 'the fed boat1 shows stale');
   });
 
-  await check('the command time series fill from command messages', async () => {
+  await check('the command time series fill from command messages, batched as the server pushes them', async () => {
     const plot = page.locator('#plot-rudder');
     // A new run starts the plots afresh, its clock from 0: run 0's sample goes.
     broadcast({type: 'command', vessel: 'boat1', run_id: 0, rudder: 0, rpm: 300, source: 'manual', shadow: false, t: 50});
     broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: 0, rpm: 300, source: 'ann', shadow: true, t: 0.1});
     await until('run 1 alone in the plots', async () =>
       (await plot.getAttribute('data-samples-ann')) === '1' && (await plot.getAttribute('data-samples-manual')) === '0');
+    // As the server pushes them: one batch frame per tick. What is not a message in a batch, and
+    // a batch inside a batch, is ignored (else the counts below would be off).
     for (let k = 0; k < 40; k += 1) {
       const t = boat.t + k * 0.1;
-      broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: 0.2, rpm: 800, source: 'manual', shadow: false, t});
-      broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: 0.25 * Math.sin(t), rpm: 600, source: 'ann', shadow: true, t});
-      broadcast({type: 'command', vessel: 'boat1', run_id: 1, rudder: -0.1, rpm: 500, source: 'pilot', shadow: true, t});
+      broadcast({type: 'batch', messages: [
+        {type: 'command', vessel: 'boat1', run_id: 1, rudder: 0.2, rpm: 800, source: 'manual', shadow: false, t},
+        null, 7, [{type: 'command'}],
+        {type: 'command', vessel: 'boat1', run_id: 1, rudder: 0.25 * Math.sin(t), rpm: 600, source: 'ann', shadow: true, t},
+        {type: 'batch', messages: [{type: 'command', vessel: 'boat1', run_id: 1, rudder: 0, rpm: 1, source: 'pilot', shadow: true, t}]},
+        {type: 'command', vessel: 'boat1', run_id: 1, rudder: -0.1, rpm: 500, source: 'pilot', shadow: true, t}]});
     }
+    broadcast({type: 'batch', messages: 'none'});
     await until('40 samples of each source (and the ANN\'s first)', async () =>
       (await plot.getAttribute('data-samples-manual')) === '40' && (await plot.getAttribute('data-samples-ann')) === '41' &&
       (await plot.getAttribute('data-samples-pilot')) === '40');

@@ -443,6 +443,9 @@ struct dashboard_node::impl {
         const auto command_period = std::chrono::duration_cast<clock::duration>(
             std::chrono::duration<double>(opt.command_period_s));
         const auto deadman = std::chrono::duration<double>(opt.deadman_s);
+        // What this tick pushes goes to the pages as one frame: a browser's cost is per frame
+        // more than per byte, and a tick has up to five messages per vessel.
+        std::vector<std::string> frames;
         for (auto& [id, v] : vessels) {
             if (v.active && now - v.last_manual > deadman) {
                 v.active = false;
@@ -465,7 +468,7 @@ struct dashboard_node::impl {
                 if (s.measured_ns > 0) {
                     age = std::max(0.0, static_cast<double>(dds_time() - s.measured_ns) * 1e-9);
                 }
-                http->broadcast(json{{"type", "state"}, {"vessel", id}, {"run_id", s.run_id},
+                frames.push_back(json{{"type", "state"}, {"vessel", id}, {"run_id", s.run_id},
                     {"step", s.step}, {"t", s.t}, {"x", s.x}, {"y", s.y}, {"psi", s.psi},
                     {"u", s.u}, {"v", s.v}, {"r", s.r}, {"valid", s.valid},
                     {"source", source_name(s.source)},
@@ -475,13 +478,13 @@ struct dashboard_node::impl {
                 pushed = true;
             }
             if (v.command_pending) {
-                http->broadcast(command_json(*v.command, false).dump(-1, ' ', false, bad_utf8));
+                frames.push_back(command_json(*v.command, false).dump(-1, ' ', false, bad_utf8));
                 v.command_pending = false;
                 pushed = true;
             }
             for (std::size_t i = 0; i < v.shadow.size(); ++i) {
                 if (v.shadow_pending[i]) {
-                    http->broadcast(
+                    frames.push_back(
                         command_json(*v.shadow[i], true).dump(-1, ' ', false, bad_utf8));
                     v.shadow_pending[i] = false;
                     pushed = true;
@@ -490,6 +493,15 @@ struct dashboard_node::impl {
             if (pushed) {
                 v.last_push = now;
             }
+        }
+        if (frames.size() == 1) {
+            http->broadcast(std::move(frames.front()));
+        } else if (frames.size() > 1) {
+            std::string batch = R"({"type":"batch","messages":[)";
+            for (std::size_t i = 0; i < frames.size(); ++i) {
+                batch.append(i == 0 ? "" : ",").append(frames[i]);
+            }
+            http->broadcast(batch.append("]}"));
         }
     }
 

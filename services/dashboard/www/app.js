@@ -85,7 +85,6 @@ function connect() {
     setTimeout(connect, 1000);
   };
   socket.onmessage = (ev) => {
-    schedule();
     let msg;
     try { msg = JSON.parse(ev.data); } catch (e) { return; }
     if (msg && typeof msg === 'object') handle(msg);
@@ -108,6 +107,16 @@ function vessel_entry(name) {
 }
 
 function handle(msg) {
+  // One frame of the server's push tick: the messages in order (a batch holds no batch).
+  if (msg.type === 'batch') {
+    if (Array.isArray(msg.messages)) {
+      for (const m of msg.messages) if (m && typeof m === 'object' && !Array.isArray(m) && m.type !== 'batch') handle(m);
+    }
+    return;
+  }
+  // The stream (states, commands) is drawn at its own pace; anything else — an event, a goal, the
+  // answer to a person's request — at once.
+  if (msg.type === 'state' || msg.type === 'command') data_arrived(); else schedule();
   switch (msg.type) {
   case 'hello':
     if (msg.ship && finite(msg.ship.length_m) && finite(msg.ship.beam_m)) {
@@ -993,33 +1002,49 @@ function draw_plots() {
   draw_plot(ui.plot_rpm, series, colours, t_end, 'rpm', 1, 0, 2000, '');
 }
 
-// The page draws only when something changed — a message, an input, a resize, a replay playing —
-// and otherwise 4 times a second, so that the data ages and staleness stay current. A frame is
-// asked for only then (not at every display refresh), so a page left open beside a lockstep
-// campaign on a small machine draws about 20 frames a second (the server's push rate) and leaves
-// the campaign its CPU.
-let dirty = true;
+// When the page draws. A person's input (and a replay playing) redraws at the next display frame;
+// data from the server redraws the map at most 10 times a second and the plots and lists 4 times
+// (the boat moves a pixel or two between map frames, a plot column spans 0.1 s), and nothing
+// at all is drawn while nothing changes but the data ages, which are redrawn 4 times a second.
+// In a headless chromium on the test machine a page drawing at every display refresh took a third
+// of a core; a page left open beside a lockstep campaign on a small machine should leave the
+// campaign its CPU.
+const map_period_ms = 100;
+const panel_period_ms = 250;
+let input_dirty = true; // a person did something: redraw everything now
+let data_dirty = true; // the server sent something: redraw when due
 let frame_asked = false;
-const idle_redraw_ms = 250;
-function schedule() {
-  dirty = true;
+let later = null; // a timer for the next due redraw of data
+const last_ms = {map: -Infinity, panels: -Infinity};
+function ask_frame() {
   if (!frame_asked) { frame_asked = true; requestAnimationFrame(frame); }
 }
+function schedule() { input_dirty = true; ask_frame(); }
+function data_arrived() { data_dirty = true; ask_frame(); }
 for (const type of ['pointerdown', 'pointermove', 'pointerup', 'wheel', 'keydown', 'input', 'change', 'click', 'resize']) {
   window.addEventListener(type, schedule, {capture: true, passive: true});
 }
-setInterval(schedule, idle_redraw_ms);
+// The data ages (and a vessel going stale) change without any message.
+setInterval(() => { data_dirty = true; ask_frame(); }, panel_period_ms);
 
 function frame() {
   frame_asked = false;
-  if (!dirty) return;
-  dirty = false;
   const now = performance.now();
-  tick_replay(now);
-  draw_map(now);
-  update_lists(now);
-  draw_plots();
-  if (model.replay && model.replay.playing) schedule();
+  const playing = model.replay && model.replay.playing;
+  const all = input_dirty || playing;
+  const map_due = all || (data_dirty && now - last_ms.map >= map_period_ms);
+  const panels_due = all || (data_dirty && now - last_ms.panels >= panel_period_ms);
+  if (map_due || panels_due) tick_replay(now);
+  if (map_due) { draw_map(now); last_ms.map = now; }
+  if (panels_due) { update_lists(now); draw_plots(); last_ms.panels = now; }
+  input_dirty = false;
+  if (map_due && panels_due) data_dirty = false;
+  if (playing) { ask_frame(); return; }
+  if (data_dirty && later === null) {
+    // Data is waiting for its period: come back when the sooner of the two is due.
+    const wait = Math.max(0, Math.min(last_ms.map + map_period_ms, last_ms.panels + panel_period_ms) - now);
+    later = setTimeout(() => { later = null; ask_frame(); }, wait);
+  }
 }
 
 show_slider_values();

@@ -7,6 +7,8 @@
 #include <utility>
 // clang-format on
 
+#include <nlohmann/json.hpp>
+
 #include <boost/asio.hpp>
 #include <boost/beast.hpp>
 #include <boost/beast/websocket.hpp>
@@ -31,6 +33,21 @@ struct ws_client::impl {
     bool is_open = true;
     std::thread thread;
 
+    // A batch (the server's push tick in one frame) is kept as its messages, one per frame, as
+    // the page reads it. Under m.
+    void add(std::string frame)
+    {
+        const auto j = nlohmann::json::parse(frame, nullptr, false);
+        if (j.is_object() && j.value("type", "") == "batch" && j.contains("messages")
+            && j["messages"].is_array()) {
+            for (const auto& msg : j["messages"]) {
+                frames.push_back(msg.dump());
+            }
+            return;
+        }
+        frames.push_back(std::move(frame));
+    }
+
     void read()
     {
         ws.async_read(buffer, [this](beast::error_code ec, std::size_t) {
@@ -40,7 +57,7 @@ struct ws_client::impl {
                 cv.notify_all();
                 return;
             }
-            frames.push_back(beast::buffers_to_string(buffer.data()));
+            add(beast::buffers_to_string(buffer.data()));
             buffer.consume(buffer.size());
             cv.notify_all();
             read();
