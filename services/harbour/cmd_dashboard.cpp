@@ -46,8 +46,8 @@ int run_dashboard(int argc, char** argv)
         "no-pilot", "leave the pilot out (no pilot prediction, no Pilot take-over)")("log-level",
         "the children's log level: debug, info, warn, error",
         cxxopts::value<std::string>()->default_value("info"))("grace",
-        "seconds between SIGTERM and SIGKILL when stopping (s)",
-        cxxopts::value<double>()->default_value("3"))("h,help", "this help");
+        "seconds between SIGTERM and SIGKILL when stopping (s, default 3)",
+        cxxopts::value<std::string>())("h,help", "this help");
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Open the printed URL in a browser; start a run from the page (docs/dashboard.md).\n"
         "Exit status: 0 after Ctrl-C, 1 when a process failed, 2 for bad flags.\n");

@@ -3,6 +3,7 @@
 // domain, not the page's messages). One DDS domain per case (200–201).
 
 #include "cli_harness.hpp"
+#include "cli_run.hpp"
 #include "constant_model.hpp"
 #include "gps_tools.hpp"
 #include "harbour/ann/model.hpp"
@@ -439,3 +440,30 @@ TEST(dashboard, lockstep_run_is_coalesced_to_20_hz_and_not_slowed)
 }
 
 } // namespace
+
+// `harbour dashboard` refuses what it cannot start with one line and exit 2, before starting any
+// process (the whole chain with good flags is the browser tier's live test).
+TEST(dashboard, harbour_dashboard_refuses_bad_flags_before_starting_anything)
+{
+    const std::filesystem::path base
+        = std::filesystem::path(HARBOUR_TEST_OUT_DIR) / "dashboard_cli_flags";
+    struct bad_case {
+        std::vector<std::string> args;
+        std::string says;
+    };
+    const std::vector<bad_case> cases = {
+        {{"dashboard", "--model", "/nonexistent/model.json"}, "--model: no file"},
+        {{"dashboard", "--domain", "999"}, "--domain"},
+        {{"dashboard", "--config", "/nonexistent/ship.toml"}, "ship.toml"},
+        {{"dashboard", "--db", ""}, "--db"},
+        {{"dashboard", "--grace", "-1"}, "--grace"},
+        {{"dashboard", "--no-such-flag"}, "no-such-flag"},
+    };
+    for (const auto& c : cases) {
+        const auto r = harbour::test::run_with_timeout(HARBOUR_CLI_EXE, c.args, 20, base);
+        EXPECT_EQ(r.status, 2) << c.args.back() << ": " << r.err;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+        EXPECT_EQ(harbour::test::lines(r.err).size(), 1u) << r.err;
+        EXPECT_EQ(r.err.find("started"), std::string::npos) << "a process was started: " << r.err;
+    }
+}
