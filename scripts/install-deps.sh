@@ -6,10 +6,10 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git dpkg-dev file
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libspdlog-dev libfmt-dev libcxxopts-dev libsqlite3-dev sqlite3
-  libtomlplusplus-dev nlohmann-json3-dev
+  libtomlplusplus-dev nlohmann-json3-dev libboost-dev
   libgeographiclib-dev libgps-dev gpsd gpsd-clients
   clang libclang-rt-14-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
