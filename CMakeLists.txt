@@ -19,6 +19,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HarbourHelpers)
+include(HarbourVersion)
+include(HarbourShare)
 
 if(HARBOUR_BUILD_FUZZ)
   # Every library a fuzz target links is instrumented for libFuzzer's coverage and checked by
@@ -67,3 +69,5 @@ if(HARBOUR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   harbour_add_subdirectories(bench)
 endif()
+
+include(HarbourPackage)

@@ -43,17 +43,20 @@ function(harbour_add_library name)
   add_library(harbour::${name} ALIAS ${target})
 endfunction()
 
-# harbour_add_executable(NAME SOURCES ... DEPS ...): an executable named NAME in build/bin.
+# harbour_add_executable(NAME SOURCES ... DEPS ... [NO_INSTALL]): an executable named NAME in
+# build/bin, installed to bin/ unless NO_INSTALL (benchmark drivers).
 function(harbour_add_executable name)
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(A "NO_INSTALL" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS})
   harbour_set_warnings(${name})
-  install(TARGETS ${name} RUNTIME DESTINATION bin)
+  if(NOT A_NO_INSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endfunction()
 
 # The test tiers, one per folder under tests/ (tests/CMakeLists.txt).
-set(HARBOUR_TEST_TIERS unit dds integration fuzz browser)
+set(HARBOUR_TEST_TIERS unit dds integration fuzz browser container)
 
 # harbour_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [ENVIRONMENT ...] [TIMEOUT s])
 # A GoogleTest executable whose cases are discovered into CTest. DDS tests pass their own

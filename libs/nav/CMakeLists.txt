@@ -7,5 +7,3 @@ harbour_add_library(nav SOURCES ${harbour_nav_sources}
   DEPS harbour::nmea harbour::dynamics harbour::config harbour::common Eigen3::Eigen
        ${GeographicLib_LIBRARIES})
 target_include_directories(harbour_nav PUBLIC ${GeographicLib_INCLUDE_DIRS})
-# Installed layout: <prefix>/share/harbour/harbours/*.toml beside the ship files.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/harbours DESTINATION share/harbour)

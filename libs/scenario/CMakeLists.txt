@@ -4,6 +4,3 @@
 harbour_add_library(scenario SOURCES src/scenario.cpp src/starts.cpp
                     DEPS harbour::waves harbour::dynamics harbour::common
                     PRIVATE_DEPS harbour::config)
-# Installed layout: <prefix>/share/harbour/{scenarios,waves}/ beside the ship files.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/scenarios ${PROJECT_SOURCE_DIR}/deploy/waves
-        DESTINATION share/harbour)

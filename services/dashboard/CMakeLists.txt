@@ -6,7 +6,4 @@ harbour_add_library(dashboard SOURCES src/http_server.cpp src/dashboard_node.cpp
        spdlog::spdlog fmt::fmt Threads::Threads
   PRIVATE_DEPS Boost::headers nlohmann_json::nlohmann_json)
 harbour_add_executable(harbour-dashboard SOURCES main.cpp DEPS harbour::dashboard harbour::node)
-# The page from the source tree until installed next to the binary (share/harbour/www).
-target_compile_definitions(harbour-dashboard PRIVATE
-  HARBOUR_DASHBOARD_SOURCE_WWW="${CMAKE_CURRENT_SOURCE_DIR}/www")
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/www DESTINATION share/harbour)
+# The page is share/harbour/www (cmake/HarbourShare.cmake), installed and in the build tree.

@@ -2,6 +2,7 @@
 // boat (docs/dashboard.md). HTTP + WebSocket on loopback unless told otherwise.
 
 #include "harbour/common/error.hpp"
+#include "harbour/config/ship_file.hpp"
 #include "harbour/dashboard/dashboard_node.hpp"
 #include "harbour/node/serve.hpp"
 #include "harbour/node/service_main.hpp"
@@ -12,30 +13,15 @@
 
 namespace {
 
-// The page's directory: $HARBOUR_SHARE_DIR/www, <exe_dir>/../share/harbour/www (installed), the
-// source tree this was built from. The first holding index.html wins.
+// The page's directory: www/ of the share directory ($HARBOUR_SHARE_DIR, or <bin>/../share/harbour
+// installed and in the build tree).
 std::string find_www()
 {
-    namespace fs = std::filesystem;
-    std::vector<fs::path> tried;
-    if (const char* env = std::getenv("HARBOUR_SHARE_DIR"); env != nullptr && *env != '\0') {
-        tried.push_back(fs::path(env) / "www");
-    }
     std::error_code ec;
-    const auto self = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-        tried.push_back(self.parent_path() / ".." / "share" / "harbour" / "www");
-    }
-    tried.emplace_back(HARBOUR_DASHBOARD_SOURCE_WWW);
-    std::string list;
-    for (const auto& dir : tried) {
-        if (fs::is_regular_file(dir / "index.html", ec)) {
-            return dir.lexically_normal().string();
-        }
-        list.append(" ").append(dir.lexically_normal().string());
-    }
-    throw harbour::common::input_error(
-        "cannot find the page (www/index.html); tried" + list + "; give --www DIR");
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::string index = harbour::config::find_share_file(
+        "www/index.html", ec ? std::string(".") : self.parent_path().string());
+    return std::filesystem::path(index).parent_path().string();
 }
 
 // "ADDR:PORT" → its parts; PORT 0..65535 (0: any free port).

@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
+#include "harbour/config/ship_file.hpp"
 #include "harbour/launch/process.hpp"
 
 #include <cxxopts.hpp>
@@ -84,30 +85,12 @@ std::string fmt(double v, int decimals = 1)
     return buf;
 }
 
-// scripts/report/harbour_report.py beside the source or build tree the executable belongs to.
+// The report script, report/harbour_report.py in the share directory (installed, or the build
+// tree's mirror of scripts/report).
 std::string find_report_script()
 {
-    if (const char* share = std::getenv("HARBOUR_SHARE_DIR")) {
-        const fs::path p = fs::path(share).parent_path() / "scripts/report/harbour_report.py";
-        if (fs::exists(p)) {
-            return p.string();
-        }
-    }
-    for (fs::path dir = harbour::cli::executable_dir(); !dir.empty(); dir = dir.parent_path()) {
-        const fs::path p = dir / "scripts/report/harbour_report.py";
-        if (fs::exists(p)) {
-            return p.string();
-        }
-        if (dir == dir.parent_path()) {
-            break;
-        }
-    }
-    const fs::path src = fs::path(HARBOUR_SOURCE_DIR) / "scripts/report/harbour_report.py";
-    if (fs::exists(src)) {
-        return src.string();
-    }
-    throw std::runtime_error("cannot find scripts/report/harbour_report.py (set "
-                             "HARBOUR_SHARE_DIR to the deploy/ folder of a harbour checkout)");
+    return harbour::config::find_share_file(
+        "report/harbour_report.py", harbour::cli::executable_dir());
 }
 
 demo_options parse_options(int argc, char** argv)

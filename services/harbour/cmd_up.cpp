@@ -6,6 +6,7 @@
 #include "command.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/signals.hpp"
+#include "harbour/config/ship_file.hpp"
 #include "harbour/launch/launch_file.hpp"
 #include "harbour/launch/process.hpp"
 
@@ -13,6 +14,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 namespace {
@@ -44,15 +46,33 @@ std::string command_line(const harbour::launch::process_spec& p)
     return s;
 }
 
+// A path as given; a bare name that is no file here ("calm", "dashboard.toml") is one of the
+// shipped launch files, launch/<name>[.toml] in the share directory.
+std::string resolve_launch_file(const std::string& given)
+{
+    namespace fs = std::filesystem;
+    if (fs::exists(given) || given.find('/') != std::string::npos) {
+        return given;
+    }
+    const std::string name = given.size() > 5 && given.ends_with(".toml") ? given : given + ".toml";
+    try {
+        return harbour::config::find_share_file("launch/" + name, harbour::cli::executable_dir());
+    } catch (const harbour::common::input_error&) {
+        return given; // the loader then says the file cannot be opened
+    }
+}
+
 int run_up(int argc, char** argv)
 {
     cxxopts::Options opts(argv[0],
         "Start the processes of a launch file in the foreground; "
         "Ctrl-C stops them all.");
     opts.positional_help("FILE");
-    opts.add_options()("file", "launch file (deploy/launch/*.toml)", cxxopts::value<std::string>())(
-        "print", "print each process's command line and exit")("grace",
-        "seconds between SIGTERM and SIGKILL when stopping (s)",
+    opts.add_options()("file",
+        "launch file (deploy/launch/*.toml), or the name of a shipped one (calm, waves, gnss, hil, "
+        "dashboard)",
+        cxxopts::value<std::string>())("print", "print each process's command line and exit")(
+        "grace", "seconds between SIGTERM and SIGKILL when stopping (s)",
         cxxopts::value<double>()->default_value("3"))("h,help", "this help");
     opts.parse_positional({"file"});
     const auto parsed = harbour::cli::parse_or_help(
@@ -71,7 +91,7 @@ int run_up(int argc, char** argv)
     }
     const auto grace = std::chrono::milliseconds(static_cast<long>(grace_s * 1000.0));
     const auto file = harbour::launch::load_launch_file(
-        args["file"].as<std::string>(), harbour::cli::executable_dir());
+        resolve_launch_file(args["file"].as<std::string>()), harbour::cli::executable_dir());
     if (args.count("print")) {
         for (const auto& p : file.processes) {
             std::cout << "[" << p.name << "] " << command_line(p) << '\n';

@@ -2,6 +2,7 @@
 
 #include "command.hpp"
 #include "harbour/common/error.hpp"
+#include "harbour/common/version.hpp"
 
 #include <cstring>
 #include <filesystem>
@@ -57,7 +58,7 @@ int main(int argc, char** argv)
         return harbour::common::exit_ok;
     }
     if (name == "--version") {
-        std::cout << "harbour 0.1.0\n";
+        std::cout << "harbour " << harbour::common::version << '\n';
         return harbour::common::exit_ok;
     }
     auto& commands = harbour::cli::registry();

@@ -1,6 +1,7 @@
 #include "harbour/ann/model.hpp"
 
 #include "harbour/common/error.hpp"
+#include "harbour/common/version.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -195,6 +196,7 @@ json to_json(const model& m)
     j["metrics"] = m.metrics;
     j["training"] = m.training;
     j["provenance"] = m.provenance;
+    j["harbour_version"] = common::version; // the build that wrote the file
     return j;
 }
 

@@ -153,20 +153,9 @@ std::string find_share_file(std::string_view relative, const std::string& exe_di
     if (const char* env = std::getenv("HARBOUR_SHARE_DIR"); env != nullptr && *env != '\0') {
         tried.push_back(fs::path(env) / relative);
     }
-    const fs::path exe = fs::path(exe_dir);
-    tried.push_back(exe / ".." / "share" / "harbour" / relative);
-    // Build trees: build/<preset>/bin, or deeper; walk up to the source root.
-    fs::path dir = exe;
-    for (int i = 0; i < 6 && !dir.empty(); ++i) {
-        tried.push_back(dir / "deploy" / relative);
-        if (dir == dir.parent_path()) {
-            break;
-        }
-        dir = dir.parent_path();
-    }
-#ifdef HARBOUR_SOURCE_DEPLOY_DIR
-    tried.push_back(fs::path(HARBOUR_SOURCE_DEPLOY_DIR) / relative);
-#endif
+    // Installed, <prefix>/bin/../share/harbour; in a build tree, <build>/bin/../share/harbour,
+    // which mirrors the installed layout with links into the source (cmake/HarbourShare.cmake).
+    tried.push_back(fs::path(exe_dir) / ".." / "share" / "harbour" / relative);
     for (const auto& candidate : tried) {
         std::error_code ec;
         if (fs::is_regular_file(candidate, ec)) {

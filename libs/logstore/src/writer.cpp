@@ -1,5 +1,6 @@
 #include "harbour/logstore/writer.hpp"
 
+#include "harbour/common/version.hpp"
 #include "harbour/logstore/schema.hpp"
 
 #include <algorithm>
@@ -130,6 +131,15 @@ database open_for_writing(const std::string& path)
     }
     db.exec("PRAGMA synchronous = NORMAL");
     ensure_schema(db);
+    // Which builds wrote the file: the first, and the latest (a key-value table beside the
+    // schema's; readers of any version ignore it).
+    db.exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
+    statement(db, "INSERT OR IGNORE INTO meta (key, value) VALUES ('created_by', ?)")
+        .bind(1, std::string_view(common::version))
+        .step();
+    statement(db, "INSERT OR REPLACE INTO meta (key, value) VALUES ('last_written_by', ?)")
+        .bind(1, std::string_view(common::version))
+        .step();
     return db;
 }
 

@@ -2,6 +2,7 @@
 
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
+#include "harbour/common/version.hpp"
 #include "harbour/config/ship_file.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -21,7 +22,8 @@ void add_common_flags(cxxopts::Options& options)
         "ship file, TOML (default: the built-in 9.45 m boat of the paper)",
         cxxopts::value<std::string>()->default_value(""))("log-level",
         "trace, debug, info, warn, error, critical or off",
-        cxxopts::value<std::string>()->default_value("info"))("h,help", "print this help and exit");
+        cxxopts::value<std::string>()->default_value("info"))("h,help", "print this help and exit")(
+        "version", "print the version and exit");
 }
 
 common_flags read_common_flags(const cxxopts::ParseResult& result)
@@ -61,6 +63,10 @@ std::optional<cxxopts::ParseResult> parse_flags(cxxopts::Options& options, int a
     auto result = options.parse(argc, argv);
     if (result.count("help") != 0) {
         std::printf("%s\n", options.help().c_str());
+        return std::nullopt;
+    }
+    if (result.count("version") != 0) {
+        std::printf("%s %s\n", options.program().c_str(), common::version);
         return std::nullopt;
     }
     if (!result.unmatched().empty()) {

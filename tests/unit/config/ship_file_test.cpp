@@ -253,22 +253,32 @@ TEST(ShipFile, MessagesAreOneLine)
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
 }
 
-TEST(FindShareFile, EnvironmentOverridesAndBuildTreeIsFound)
+TEST(FindShareFile, EnvironmentOverridesThenTheLayoutBesideTheExecutable)
 {
     namespace fs = std::filesystem;
     const fs::path tmp = fs::temp_directory_path() / "harbour_config_test_share";
+    fs::remove_all(tmp);
     fs::create_directories(tmp / "ships");
     std::ofstream(tmp / "ships" / "x.toml") << "# test\n";
     ::setenv("HARBOUR_SHARE_DIR", tmp.c_str(), 1);
     EXPECT_EQ(harbour::config::find_share_file("ships/x.toml", "/nowhere"),
         (tmp / "ships" / "x.toml").string());
     ::unsetenv("HARBOUR_SHARE_DIR");
-    // From a build tree bin/ directory: the source tree's deploy/ is found.
-    const fs::path source
-        = fs::path(HARBOUR_TEST_SHIP_FILE).parent_path().parent_path().parent_path();
+    // An installed tree anywhere: <prefix>/bin finds <prefix>/share/harbour, wherever it moved.
+    const fs::path prefix = tmp / "moved" / "prefix";
+    fs::create_directories(prefix / "bin");
+    fs::create_directories(prefix / "share" / "harbour" / "ships");
+    std::ofstream(prefix / "share" / "harbour" / "ships" / "y.toml") << "# test\n";
+    EXPECT_TRUE(
+        fs::equivalent(harbour::config::find_share_file("ships/y.toml", (prefix / "bin").string()),
+            prefix / "share" / "harbour" / "ships" / "y.toml"));
+    // This build tree mirrors that layout with links into the source: the shipped ship file.
     const std::string found = harbour::config::find_share_file(
-        harbour::config::default_ship_relative, (source / "build" / "any" / "bin").string());
+        harbour::config::default_ship_relative, HARBOUR_TEST_BIN_DIR);
     EXPECT_TRUE(fs::equivalent(found, HARBOUR_TEST_SHIP_FILE)) << found;
+    // Nothing else is searched: no source tree, no parents.
+    EXPECT_THROW(harbour::config::find_share_file("ships/x.toml", (prefix / "bin").string()),
+        harbour::common::input_error);
     EXPECT_THROW(harbour::config::find_share_file("ships/none-such.toml", "/nowhere"),
         harbour::common::input_error);
     fs::remove_all(tmp);

@@ -21,11 +21,11 @@ dynamics::ship_params load_ship_file(const std::string& path);
 // The same from text in memory; `name` stands for the file in messages.
 dynamics::ship_params parse_ship(std::string_view text, const std::string& name);
 
-// Finds a file shipped under deploy/ (e.g. "ships/planing-9m45.toml") for a program whose
-// executable lives in `exe_dir`. Looks in order at: $HARBOUR_SHARE_DIR/<relative>,
-// <exe_dir>/../share/harbour/<relative> (installed), <dir>/deploy/<relative> for exe_dir and each
-// of its parents (build trees such as build/release/bin), and the source tree this was built
-// from. Returns the first that exists; throws common::input_error listing the places tried.
+// Finds a file of the share directory (e.g. "ships/planing-9m45.toml", "www/index.html") for a
+// program whose executable lives in `exe_dir`: $HARBOUR_SHARE_DIR/<relative>, then
+// <exe_dir>/../share/harbour/<relative> — the installed layout, which a build tree mirrors with
+// links into the source (cmake/HarbourShare.cmake), so no source path is compiled in. Returns
+// the first that exists; throws common::input_error listing the places tried.
 std::string find_share_file(std::string_view relative, const std::string& exe_dir);
 
 // The default ship file name under the share directory.
