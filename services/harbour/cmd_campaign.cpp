@@ -54,6 +54,8 @@ struct campaign_options {
     std::string db;
     bool realtime = false;
     double warp = 1.0;
+    bool attach = false;
+    double attach_timeout_s = 60.0;
     int domain = -1;
     std::string vessel = "boat1";
     double time_limit_s = 400.0;
@@ -153,7 +155,12 @@ campaign_options parse_options(int argc, char** argv)
         "seed of the runs (-; default: the scenario's)",
         cxxopts::value<std::string>())("log-level", "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("vessels",
+        "quiet", "do not re-print the children's output")("attach",
+        "drive the plant, commander, logger (and wave provider) already running on --domain — "
+        "a compose deployment, `harbour up`, a boat — instead of starting them; --db must be "
+        "that logger's file")("attach-timeout",
+        "with --attach: how long to wait for them to announce themselves (s)",
+        cxxopts::value<std::string>()->default_value("60"))("vessels",
         "spread the runs over this many vessels running in parallel in one domain (1..64); a "
         "run's log is the same whatever the number",
         cxxopts::value<std::string>()->default_value("1"))("starts",
@@ -233,6 +240,17 @@ campaign_options parse_options(int argc, char** argv)
             harbour::common::parse_integer(args["domain"].as<std::string>(), "--domain", 0, 232));
     } else {
         o.domain = 110 + static_cast<int>(::getpid() % 100);
+    }
+    o.attach = args.count("attach") > 0;
+    if (o.attach) {
+        o.attach_timeout_s = harbour::common::parse_number(
+            args["attach-timeout"].as<std::string>(), "--attach-timeout");
+        if (!(o.attach_timeout_s > 0.0 && o.attach_timeout_s <= 3600.0)) {
+            throw harbour::common::input_error("--attach-timeout: must be in (0, 3600] s");
+        }
+        if (!args.count("domain")) {
+            throw harbour::common::input_error("--attach: give the --domain the processes run on");
+        }
     }
     o.vessel = args["vessel"].as<std::string>();
     if (o.vessel.empty() || o.vessel.size() > 31) {
@@ -347,7 +365,7 @@ int run_campaign(int argc, char** argv)
 {
     const campaign_options o = parse_options(argc, argv);
     // A damaged --db is the user's to fix: say so before starting anything.
-    const std::uint32_t next_run = harbour::cli::next_run_id(o.db);
+    std::uint32_t next_run = harbour::cli::next_run_id(o.db);
 
     // The runs: every condition in order, each with its headings or its random starts.
     std::vector<run_row> rows;
@@ -412,7 +430,21 @@ int run_campaign(int argc, char** argv)
     so.with_waves
         = std::find(o.conditions.begin(), o.conditions.end(), harbour::scenario::condition::waves)
         != o.conditions.end();
+    so.attach = o.attach;
+    so.attach_timeout_s = o.attach_timeout_s;
     harbour::cli::cosim_session session(so);
+    if (o.attach) {
+        // The deployment's logger is there now, so its file is: the runs follow the ones in it
+        // (a plant that ran them ignores a START with a run id it has finished).
+        if (!fs::exists(o.db)) {
+            throw harbour::common::input_error("--attach: no log " + o.db
+                + " — give --db the file the deployment's logger writes");
+        }
+        next_run = harbour::cli::next_run_id(o.db);
+        for (std::size_t i = 0; i < specs.size(); ++i) {
+            specs[i].run_id = next_run + static_cast<std::uint32_t>(i);
+        }
+    }
     std::fprintf(stdout, "campaign: %zu runs (%s), %s, domain %d%s, log %s (from run %u); %s\n",
         rows.size(), o.sc.name.c_str(),
         o.realtime ? ("realtime ×" + std::to_string(o.warp)).c_str() : "lockstep",

@@ -134,6 +134,7 @@ struct cosim_session::impl {
     launch::cpu_placement placement;
     double discovery_s = 0.0;
     std::string stop_reason;
+    std::string commander_name; // RunControl.commander of the runs
     bool all_logged = true; // every run that ran has the logger's verdict
     bool stopped = false;
     bool logger_ok = false;
@@ -143,6 +144,65 @@ struct cosim_session::impl {
         if (signals && client) {
             signals->forget(client->node().wake_guard());
         }
+    }
+
+    // Attached: the client alone, on the deployment's configuration, until the processes a run
+    // needs have announced themselves.
+    void attach(const std::string& loopback_uri)
+    {
+        const auto t_start = steady::now();
+        const char* env = std::getenv("CYCLONEDDS_URI");
+        client::client_options co;
+        co.domain = static_cast<dds_domainid_t>(o.domain);
+        co.name = "campaign";
+        co.dds_config = env != nullptr && *env != '\0' ? std::string(env) : loopback_uri;
+        auto c = std::make_unique<client::client_node>(co);
+        signals->notify(c->node().wake_guard());
+        c->start();
+        client = std::move(c);
+        using protocol::role;
+        std::vector<std::pair<role, const char*>> needed = {
+            {role::plant, "a plant"}, {role::commander, "a commander"}, {role::logger, "a logger"}};
+        if (o.with_waves) {
+            needed.emplace_back(role::wave, "a wave provider");
+        }
+        const auto find = [&](role r) -> const protocol::presence* {
+            for (const auto& p : client->presence().peers().peers()) {
+                if ((p.roles & protocol::role_bit(r)) != 0) {
+                    return &p;
+                }
+            }
+            return nullptr;
+        };
+        const auto all_there = [&] {
+            for (const auto& [r, what] : needed) {
+                if (find(r) == nullptr) {
+                    return false;
+                }
+            }
+            return true;
+        };
+        const auto wait = std::chrono::duration_cast<steady::duration>(
+            std::chrono::duration<double>(o.attach_timeout_s));
+        const auto deadline = steady::now() + wait;
+        while (!client->pump_until(all_there, deadline - steady::now())) {
+            if (interrupted_signal() != 0) {
+                throw std::runtime_error("interrupted");
+            }
+            if (steady::now() >= deadline) {
+                std::string missing;
+                for (const auto& [r, what] : needed) {
+                    if (find(r) == nullptr) {
+                        missing += (missing.empty() ? "" : ", ") + std::string(what);
+                    }
+                }
+                throw std::runtime_error("--attach: no " + missing + " on domain "
+                    + std::to_string(o.domain) + " within "
+                    + std::to_string(static_cast<int>(o.attach_timeout_s)) + " s");
+            }
+        }
+        commander_name = find(role::commander)->name;
+        discovery_s = std::chrono::duration<double>(steady::now() - t_start).count();
     }
 
     // Runs the client's loop until every named process has announced itself; throws when one
@@ -224,6 +284,11 @@ cosim_session::cosim_session(session_options options)
         + (o.vessels > 1 ? std::string(",") + batch_dds_xml : std::string());
 
     s.signals = std::make_unique<dds::shutdown_signals>();
+    s.commander_name = o.commander;
+    if (o.attach) {
+        s.attach(uri);
+        return;
+    }
     // Children's exits reach the client's loop as events (their pidfds, watched on a thread).
     // The client is made once the children are on their way (its participant's start-up then
     // overlaps theirs); an exit before it exists is handed over when it does.
@@ -387,6 +452,11 @@ const session_options& cosim_session::options() const
     return impl_->o;
 }
 
+const std::string& cosim_session::commander_name() const
+{
+    return impl_->commander_name;
+}
+
 double cosim_session::discovery_seconds() const
 {
     return impl_->discovery_s;
@@ -399,6 +469,10 @@ const std::string& cosim_session::stop_reason() const
 
 std::string cosim_session::describe_children() const
 {
+    if (impl_->o.attach) {
+        return "attached to the processes on the domain (commander '" + impl_->commander_name
+            + "')";
+    }
     std::string out;
     for (const auto& c : impl_->children.children()) {
         if (!out.empty()) {
@@ -449,7 +523,7 @@ std::vector<run_result> cosim_session::run_all(const std::vector<run_spec>& runs
         c.warp = r.warp;
         c.time_limit_s = r.time_limit_s;
         c.step_timeout_s = r.step_timeout_s;
-        c.commander = s.o.commander;
+        c.commander = s.commander_name;
         p.goal = r.goal;
         p.run_timeout_s = r.run_timeout_s;
         plan.push_back(std::move(p));
@@ -481,6 +555,11 @@ bool cosim_session::stop()
         return s.logger_ok;
     }
     s.stopped = true;
+    if (s.o.attach) {
+        // Nothing of ours to stop: the deployment's processes keep running.
+        s.logger_ok = true;
+        return true;
+    }
     // SIGTERM to several processes at once, then their exits, so that they wind down in parallel.
     const auto stop_together
         = [](const std::vector<launch::process*>& ps, std::chrono::seconds grace) {

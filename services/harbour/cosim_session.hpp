@@ -44,6 +44,14 @@ struct session_options {
     std::string feed = "plant";
     bool gpsd = false;
     std::string harbour_file; // the datum for "nmea" ("": the shipped example harbour)
+    // Drive processes that already run on `domain` (a compose deployment, `harbour up`, a boat)
+    // instead of starting any: the session waits until a plant, a commander (its name, not
+    // `commander`, goes into RunControl), a logger and, with waves, a wave provider have
+    // announced themselves, for at most `attach_timeout_s`, and stops nothing at the end. Its
+    // participant uses $CYCLONEDDS_URI when set (the deployment's configuration), else the
+    // loopback one. `db` must be the file that logger writes (the run ids follow its runs).
+    bool attach = false;
+    double attach_timeout_s = 60.0;
 };
 
 // The vessel ids of a session: `vessel` alone, or for K > 1 its name without trailing digits
@@ -75,11 +83,13 @@ public:
     // std::runtime_error if a child dies first or they are not all there within 15 s,
     // common::input_error for a missing binary or a bad option.
     explicit cosim_session(session_options options);
+    // Attached: the name of the commander found on the domain (else the one started).
     ~cosim_session(); // stops whatever is still running
     cosim_session(const cosim_session&) = delete;
     cosim_session& operator=(const cosim_session&) = delete;
 
     const session_options& options() const;
+    const std::string& commander_name() const;
     double discovery_seconds() const;
     // "plant pid 1 cpu 0, pilot pid 2 cpu 0, logger pid 3 cpu 1"
     std::string describe_children() const;
