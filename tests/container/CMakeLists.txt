@@ -1,0 +1,13 @@
+# Container tier: the Debian package and the images under rootful podman (scripts/containers.sh
+# sets it up, installing podman from Debian's archive when missing). Each test is skipped (CTest
+# "Not Run", the reason printed) where containers cannot run. The image is made once from this
+# build tree's package (nothing is compiled twice) and removed by the last test.
+set(dir ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME container_deb_image COMMAND ${dir}/deb_image_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME container_compose_sim COMMAND ${dir}/compose_sim_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME container_image_cleanup COMMAND ${dir}/image_cleanup.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(container_deb_image container_compose_sim PROPERTIES
+  LABELS "container;deploy" TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+  FIXTURES_REQUIRED harbour_ci_image)
+set_tests_properties(container_image_cleanup PROPERTIES
+  LABELS "container;deploy" TIMEOUT 60 FIXTURES_CLEANUP harbour_ci_image)

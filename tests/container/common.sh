@@ -1,0 +1,45 @@
+# Shared by the container tier's scripts (sourced): podman set up or the test skipped, and the
+# runtime image of this build tree made once — localhost/harbour-ci:<version>, from the .deb
+# CPack packs of the build — and reused by every test of the tier until the cleanup test removes
+# it. Each script defines `work` (a temporary directory) and `check` before sourcing.
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+base=localhost/bookworm-min
+
+# Podman ready (CONTAINERS_CONF exported), the base image made; exit 77 (skipped) where
+# containers cannot run.
+setup_podman() {
+  local env_lines rc
+  set +e
+  env_lines=$("$root/scripts/containers.sh" "$@" --base "$base" 2>"$work/containers.err")
+  rc=$?
+  set -e
+  if [[ $rc == 3 ]]; then
+    echo "SKIP: $(cat "$work/containers.err")"
+    exit 77
+  fi
+  if [[ $rc != 0 ]]; then
+    cat "$work/containers.err" >&2
+    check "podman is set up" 0 "scripts/containers.sh exit $rc"
+    exit 1
+  fi
+  eval "$env_lines"
+}
+
+# ensure_image BUILD_DIR: sets `version`, `deb` and `image`; packs and builds only what is missing.
+ensure_image() {
+  local build=$1
+  version=$("$build/bin/harbour" --version | cut -d' ' -f2)
+  deb=$build/harbour_${version}_amd64.deb
+  image=localhost/harbour-ci:${version//+/_}
+  if [[ ! -f $deb ]]; then
+    ( cd "$build" && cpack -G DEB >"$work/cpack.log" 2>&1 ) \
+      || { tail -20 "$work/cpack.log"; check "cpack makes the package" 0; exit 1; }
+  fi
+  if ! podman image exists "$image"; then
+    mkdir -p "$work/ctx"
+    cp "$deb" "$work/ctx/"
+    podman build --network host -q -f "$root/docker/Dockerfile.runtime" --build-arg "BASE=$base" \
+      -t "$image" "$work/ctx" >"$work/build.log" 2>&1 \
+      || { tail -20 "$work/build.log"; check "the runtime image builds from the package" 0; exit 1; }
+  fi
+}
