@@ -25,16 +25,23 @@ setup_podman() {
   eval "$env_lines"
 }
 
-# ensure_image BUILD_DIR: sets `version`, `deb` and `image`; packs and builds only what is missing.
+# ensure_image BUILD_DIR: sets `deb`, `version` (the package's, which must be the build's) and
+# `image`; packs and builds only what is missing.
 ensure_image() {
   local build=$1
-  version=$("$build/bin/harbour" --version | cut -d' ' -f2)
-  deb=$build/harbour_${version}_amd64.deb
-  image=localhost/harbour-ci:${version//+/_}
-  if [[ ! -f $deb ]]; then
+  if ! ls "$build"/harbour_*_amd64.deb >/dev/null 2>&1; then
     ( cd "$build" && cpack -G DEB >"$work/cpack.log" 2>&1 ) \
       || { tail -20 "$work/cpack.log"; check "cpack makes the package" 0; exit 1; }
   fi
+  deb=$(ls -t "$build"/harbour_*_amd64.deb | head -1)
+  version=$(dpkg-deb -f "$deb" Version)
+  local built
+  built=$("$build/bin/harbour" --version | cut -d' ' -f2)
+  if [[ $built != "$version" ]]; then
+    check "the package is of this build" 0 "package $version, build $built: rebuild, then test"
+    exit 1
+  fi
+  image=localhost/harbour-ci:${version//+/_}
   if ! podman image exists "$image"; then
     mkdir -p "$work/ctx"
     cp "$deb" "$work/ctx/"

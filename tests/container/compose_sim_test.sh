@@ -40,22 +40,19 @@ check "compose --profile sim up -d" 1 "$(( $(date +%s) - start )) s"
 # The campaign job ends by itself: its exit status is the campaign's.
 campaign=$(compose ps -q campaign)
 rc=$(timeout 180 podman wait "$campaign" 2>/dev/null || echo timeout)
-compose logs --no-color campaign >"$work/campaign.log" 2>&1 || true
+podman logs "$campaign" >"$work/campaign.log" 2>&1 || true
 got=$(grep -E "of .* docked" "$work/campaign.log" | tail -1 || true)
-[[ $rc == 0 && $got == "3 of 3 docked"* ]]
-check "the campaign job attaches to the running processes and docks every run" $((1 - $?)) \
+check "the campaign job attaches to the running processes and docks every run" "$([[ $rc == 0 && $got == "3 of 3 docked"* ]] && echo 1 || echo 0)" \
   "exit $rc after $(( $(date +%s) - start )) s: $got"
 [[ $rc == 0 ]] || { tail -20 "$work/campaign.log"; compose logs --no-color --tail 10 >&2 || true; }
-grep -q "attached to the processes on the domain (commander 'pilot')" "$work/campaign.log"
-check "it started no process of its own" $((1 - $?))
+check "it started no process of its own" "$(grep -q "attached to the processes on the domain (commander 'pilot')" "$work/campaign.log" && echo 1 || echo 0)"
 
 # The record is in the named volume: read it from another container on that volume.
 volume=$(podman volume ls -q | grep "^${project//-/}_harbour-log$\|^${project}_harbour-log$" | head -1)
 runs=$(podman run --rm --network host -v "$volume:/data:ro" "$image" harbour runs --db /data/harbour.db --json 2>&1 || true)
 n_docked=$(printf '%s' "$runs" | grep -o '"outcome": *"DOCKED"' | wc -l)
 n_complete=$(printf '%s' "$runs" | grep -o '"complete": *true' | wc -l)
-[[ $n_docked == 3 && $n_complete == 3 ]]
-check "the log volume holds the runs, docked and logged complete" $((1 - $?)) \
+check "the log volume holds the runs, docked and logged complete" "$([[ $n_docked == 3 && $n_complete == 3 ]] && echo 1 || echo 0)" \
   "volume $volume: $n_docked DOCKED, $n_complete complete"
 healthy=$(podman inspect --format '{{.State.Health.Status}}' "$(compose ps -q logger)" 2>/dev/null || echo none)
 echo "(logger health: $healthy)"
@@ -63,6 +60,5 @@ echo "(logger health: $healthy)"
 compose down -v --timeout 5 >"$work/down.log" 2>&1
 left=$(podman ps -a --filter "label=com.docker.compose.project=$project" -q | wc -l)
 vols=$(podman volume ls -q | grep -c "$project\|${project//-/}" || true)
-[[ $left == 0 && $vols == 0 ]]
-check "down -v leaves no container and no volume" $((1 - $?)) "$left containers, $vols volumes"
+check "down -v leaves no container and no volume" "$([[ $left == 0 && $vols == 0 ]] && echo 1 || echo 0)" "$left containers, $vols volumes"
 [[ $failed == 0 ]]

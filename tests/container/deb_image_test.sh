@@ -37,17 +37,16 @@ ensure_image "$build"
 
 check "cpack makes harbour_${version}_amd64.deb" 1 "$(du -h "$deb" | cut -f1)"
 depends=$(dpkg-deb -f "$deb" Depends)
-[[ $depends == *libddsc0debian* && $depends == *python3-matplotlib* ]]
-check "its Depends come from dpkg-shlibdeps and the programs' needs" $((1 - $?)) "$depends"
+check "its Depends come from dpkg-shlibdeps and the programs' needs" "$([[ $depends == *libddsc0debian* && $depends == *python3-matplotlib* ]] && echo 1 || echo 0)" "$depends"
 check "apt-get install ./harbour_${version}_amd64.deb on a bare Debian 12 (debootstrap minbase)" 1 "$image"
 
 in_image() { podman run --rm --name "$name" --network host "$image" "$@"; }
 got=$(in_image harbour --version 2>&1 || true)
-[[ $got == "harbour $version" ]]; check "harbour --version in the image" $((1 - $?)) "$got"
+check "harbour --version in the image" "$([[ $got == "harbour $version" ]] && echo 1 || echo 0)" "$got"
 got=$(in_image harbour-plant --version 2>&1 || true)
-[[ $got == "harbour-plant $version" ]]; check "every service has --version" $((1 - $?)) "$got"
+check "every service has --version" "$([[ $got == "harbour-plant $version" ]] && echo 1 || echo 0)" "$got"
 got=$(in_image id -un 2>&1 || true)
-[[ $got == harbour ]]; check "the image runs as its non-root user" $((1 - $?)) "$got"
+check "the image runs as its non-root user" "$([[ $got == harbour ]] && echo 1 || echo 0)" "$got"
 
 # The package alone drives a run through real processes in the image: DDS on the host network,
 # a domain of its own.
@@ -57,7 +56,7 @@ in_image harbour campaign --conditions calm --headings 0 --db runs.db --domain 1
 rc=$?
 set -e
 got=$(grep -E "of .* docked" "$work/campaign.log" || true)
-[[ $rc == 0 && $got == "1 of 1 docked"* ]]; check "a campaign docks in the image" $((1 - $?)) "exit $rc: $got"
+check "a campaign docks in the image" "$([[ $rc == 0 && $got == "1 of 1 docked"* ]] && echo 1 || echo 0)" "exit $rc: $got"
 
 # The whole demo (campaigns, training, the four Table 4 predictions, the report) takes a few
 # minutes more: with HARBOUR_CONTAINER_FULL=1 (CI leaves it out to stay within its time).
@@ -69,7 +68,7 @@ if [[ ${HARBOUR_CONTAINER_FULL:-0} == 1 ]]; then
   rc=$?
   set -e
   took=$(( $(date +%s) - start ))
-  [[ $rc == 0 ]]; check "harbour demo runs to its end in the image" $((1 - $?)) "exit $rc after ${took} s"
+  check "harbour demo runs to its end in the image" "$([[ $rc == 0 ]] && echo 1 || echo 0)" "exit $rc after ${took} s"
   [[ $rc == 0 ]] || tail -30 "$work/demo.log"
 else
   echo "(harbour demo in the image: HARBOUR_CONTAINER_FULL=1)"
