@@ -38,10 +38,18 @@ def read_runs(db, where="", args=()):
 
 def read_run_rows(db, run_id):
     """States of a run with the command that answered each (the last state may have none)."""
+    # Samples are keyed by (vessel_id, run_id, step): a query without the vessel cannot use the
+    # key and scans the tables, once per state for the join. The demo's runs have one vessel
+    # each; a vessel's truth beside a navigation feed ("<vessel>.truth") is not the run.
+    vessel = db.execute(
+        "SELECT vessel_id FROM runs WHERE run_id = ? AND vessel_id NOT LIKE '%.truth' "
+        "ORDER BY vessel_id LIMIT 1", (run_id,)).fetchone()
     cur = db.execute(
         "SELECT s.t, s.x, s.y, s.psi, s.u, s.v, s.r, c.rudder, c.rpm FROM states s "
-        "LEFT JOIN commands c ON c.run_id = s.run_id AND c.step = s.step "
-        "WHERE s.run_id = ? ORDER BY s.step", (run_id,))
+        "LEFT JOIN commands c ON c.vessel_id = s.vessel_id AND c.run_id = s.run_id "
+        "AND c.step = s.step "
+        "WHERE s.vessel_id = ? AND s.run_id = ? ORDER BY s.step",
+        (vessel[0] if vessel else "", run_id))
     rows = cur.fetchall()
     out = {k: [] for k in ("t", "x", "y", "psi_deg", "u", "v", "r_deg_s", "rudder_deg", "rpm")}
     for t, x, y, psi, u, v, r, rudder, rpm in rows:
