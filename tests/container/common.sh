@@ -1,7 +1,14 @@
 # Shared by the container tier's scripts (sourced): podman set up or the test skipped, and the
 # runtime image of this build tree made once — localhost/harbour-ci:<version>, from the .deb
 # CPack packs of the build — and reused by every test of the tier until the cleanup test removes
-# it. Each script defines `work` (a temporary directory) and `check` before sourcing.
+# it. Each script defines `work` (a temporary directory) before sourcing, and prints
+# "$passed passed, $failed failed" at its end.
+passed=0
+failed=0
+check() { # NAME OK(1|0) DETAIL: one line per check
+  if [[ $2 == 1 ]]; then passed=$((passed + 1)); echo "PASS $1${3:+: $3}"; else
+    failed=$((failed + 1)); echo "FAIL $1${3:+: $3}"; fi
+}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 base=localhost/bookworm-min
 

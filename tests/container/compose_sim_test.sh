@@ -13,12 +13,7 @@ set -euo pipefail
 build=$(cd "${1:?usage: compose_sim_test.sh BUILD_DIR}" && pwd)
 project=harbour-ci-sim-$$
 work=$(mktemp -d)
-passed=0
-failed=0
-check() { # NAME OK DETAIL
-  if [[ $2 == 1 ]]; then passed=$((passed + 1)); echo "PASS $1${3:+: $3}"; else
-    failed=$((failed + 1)); echo "FAIL $1${3:+: $3}"; fi
-}
+source "$(dirname "$0")/common.sh"
 compose() { docker-compose -p "$project" -f "$root/deploy/compose/compose.yaml" --profile sim "$@"; }
 finish() {
   local rc=$?
@@ -29,7 +24,6 @@ finish() {
   [[ $rc == 77 ]] || echo "$passed passed, $failed failed"
 }
 trap finish EXIT
-source "$(dirname "$0")/common.sh"
 setup_podman --service
 ensure_image "$build"
 export HARBOUR_IMAGE=$image HARBOUR_DOMAIN=151 HARBOUR_HEADINGS=-30,0,30

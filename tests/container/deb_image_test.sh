@@ -17,12 +17,7 @@ set -euo pipefail
 build=$(cd "${1:?usage: deb_image_test.sh BUILD_DIR}" && pwd)
 name=harbour-deb-test-$$
 work=$(mktemp -d)
-passed=0
-failed=0
-check() { # NAME OK DETAIL
-  if [[ $2 == 1 ]]; then passed=$((passed + 1)); echo "PASS $1${3:+: $3}"; else
-    failed=$((failed + 1)); echo "FAIL $1${3:+: $3}"; fi
-}
+source "$(dirname "$0")/common.sh"
 finish() {
   local rc=$?
   podman rm -f "$name" >/dev/null 2>&1 || true
@@ -30,7 +25,6 @@ finish() {
   [[ $rc == 77 ]] || echo "$passed passed, $failed failed"
 }
 trap finish EXIT
-source "$(dirname "$0")/common.sh"
 setup_podman
 rm -f "$build"/harbour_*.deb # packed afresh from this build
 ensure_image "$build"
