@@ -54,6 +54,8 @@ struct predict_options {
     bool gpsd = false;
     double warp = 1.0;
     std::string harbour_file;
+    bool attach = false; // fly the controller already running on `domain` (its own model)
+    double attach_timeout_s = 60.0;
     harbour::scenario::scenario sc;
 };
 
@@ -97,7 +99,12 @@ predict_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>()->default_value(""))("log-level",
         "children's log level (trace .. off)",
         cxxopts::value<std::string>()->default_value("warn"))(
-        "quiet", "do not re-print the children's output")("feed",
+        "quiet", "do not re-print the children's output")("attach",
+        "fly the plant, controller and logger already running on --domain (a compose "
+        "deployment, `harbour up`) instead of starting them: the controller flies its own model "
+        "(--model is then optional); --db must be that logger's file")("attach-timeout",
+        "with --attach: how long to wait for them to announce themselves (s)",
+        cxxopts::value<std::string>()->default_value("60"))("feed",
         "where the controller's states come from: plant (its ShipState, lockstep) or nmea (the "
         "plant as a simulated GNSS receiver → harbour-nav, in real time)",
         cxxopts::value<std::string>()->default_value("plant"))(
@@ -117,10 +124,24 @@ predict_options parse_options(int argc, char** argv)
     }
     const auto& args = *parsed;
     predict_options o;
-    if (!args.count("model")) {
+    o.attach = args.count("attach") != 0;
+    if (!args.count("model") && !o.attach) {
         throw harbour::common::input_error("--model FILE is required");
     }
-    o.model = args["model"].as<std::string>();
+    if (args.count("model")) {
+        o.model = args["model"].as<std::string>();
+    }
+    if (o.attach) {
+        o.attach_timeout_s = harbour::common::parse_number(
+            args["attach-timeout"].as<std::string>(), "--attach-timeout");
+        if (!(o.attach_timeout_s > 0.0 && o.attach_timeout_s <= 3600.0)) {
+            throw harbour::common::input_error("--attach-timeout: must be in (0, 3600] s");
+        }
+        if (!args.count("domain") || !args.count("db")) {
+            throw harbour::common::input_error("--attach: give the --domain the processes run on "
+                                               "and the --db their logger writes");
+        }
+    }
     const auto cond = args["condition"].as<std::string>();
     if (cond != "calm" && cond != "waves") {
         throw harbour::common::input_error("--condition: '" + cond + "' is not one of calm, waves");
@@ -257,8 +278,10 @@ int run_predict(int argc, char** argv)
     const predict_options o = parse_options(argc, argv);
     // A bad model is bad input: load and check it before any process starts (the controller
     // checks it again itself).
-    const harbour::ann::model m = harbour::ann::load_model(o.model);
-    warn_outside_training(m, o);
+    if (!o.model.empty()) {
+        const harbour::ann::model m = harbour::ann::load_model(o.model);
+        warn_outside_training(m, o);
+    }
 
     std::string db = o.db;
     fs::path tmp_dir;
@@ -306,18 +329,29 @@ int run_predict(int argc, char** argv)
     so.pin = o.pin;
     so.with_waves = o.condition == harbour::scenario::condition::waves;
     so.commander = "controller";
-    so.model = fs::absolute(o.model).string();
+    so.model = o.model.empty() ? std::string() : fs::absolute(o.model).string();
+    so.attach = o.attach;
+    so.attach_timeout_s = o.attach_timeout_s;
     so.feed = o.feed;
     so.gpsd = o.gpsd;
     so.harbour_file = o.harbour_file;
     harbour::cli::run_result r;
     {
         harbour::cli::cosim_session session(so);
+        if (o.attach) {
+            // The deployment's logger is there now: the run follows the ones in its log.
+            if (!fs::exists(db)) {
+                throw harbour::common::input_error("--attach: no log " + db
+                    + " — give --db the file the deployment's logger writes");
+            }
+            spec.run_id = harbour::cli::next_run_id(db);
+        }
         if (!o.json) {
             std::printf("predict: model %s, %s, from (%.2f m, %.2f m, %.1f°) to (%.2f m, %.2f m, "
                         "%.1f°) within %.0f %%; %s\n",
-                o.model.c_str(), harbour::scenario::name_of(o.condition).data(), o.initial.x,
-                o.initial.y, o.initial.psi / deg, o.goal.x_m, o.goal.y_m, o.goal.psi_rad / deg,
+                (o.model.empty() ? std::string("(the controller's own)") : o.model).c_str(),
+                harbour::scenario::name_of(o.condition).data(), o.initial.x, o.initial.y,
+                o.initial.psi / deg, o.goal.x_m, o.goal.y_m, o.goal.psi_rad / deg,
                 o.goal.tolerance * 100.0, session.describe_children().c_str());
             std::fflush(stdout);
         }

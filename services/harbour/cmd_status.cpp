@@ -7,11 +7,13 @@
 #include "harbour/client/client_node.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
+#include "harbour/config/ship_file.hpp"
 
 #include <cxxopts.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -59,7 +61,8 @@ int run_status(int argc, char** argv)
         "the check fails after it",
         cxxopts::value<std::string>()->default_value("3"))("h,help", "this help");
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
-        "Uses $CYCLONEDDS_URI for its own participant. Exit status: 0 (every expected process "
+        "Its participant uses $CYCLONEDDS_URI, else the shipped loopback configuration. Exit "
+        "status: 0 (every expected process "
         "alive), 1 (one missing or not alive), 2 (bad flags).\n");
     if (!parsed) {
         return harbour::common::exit_ok;
@@ -88,6 +91,12 @@ int run_status(int argc, char** argv)
     co.domain = domain;
     co.name = "status";
     co.roles = hp::role_bit(hp::role::monitor); // nobody waits for it or obeys it
+    // The deployment's configuration when given, else the one every harbour launch uses.
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    co.dds_config = uri != nullptr && *uri != '\0' ? std::string(uri)
+                                                   : "file://"
+            + harbour::config::find_share_file(
+                "dds/cyclonedds-loopback.xml", harbour::cli::executable_dir());
     harbour::client::client_node client(co);
     client.start();
     auto& peers = client.presence().peers();

@@ -196,9 +196,9 @@ struct cosim_session::impl {
                         missing += (missing.empty() ? "" : ", ") + std::string(what);
                     }
                 }
-                throw std::runtime_error("--attach: no " + missing + " on domain "
+                throw std::runtime_error("--attach: not announced on domain "
                     + std::to_string(o.domain) + " within "
-                    + std::to_string(static_cast<int>(o.attach_timeout_s)) + " s");
+                    + std::to_string(static_cast<int>(o.attach_timeout_s)) + " s: " + missing);
             }
         }
         commander_name = find(role::commander)->name;
@@ -258,7 +258,7 @@ cosim_session::cosim_session(session_options options)
     if (o.commander != "pilot" && o.commander != "controller") {
         throw common::input_error("commander '" + o.commander + "' is not pilot or controller");
     }
-    if (o.commander == "controller" && o.model.empty()) {
+    if (o.commander == "controller" && o.model.empty() && !o.attach) {
         throw common::input_error("the controller needs a model file");
     }
     if (o.vessels < 1) {
