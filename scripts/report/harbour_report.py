@@ -68,6 +68,11 @@ def read_run_rows(db, run_id):
 def berth_box(ax, run):
     """The docking tolerance box around the berth, in chart axes (east right, north up)."""
     gx, gy, tol = run["goal_x"], run["goal_y"], run["tolerance"]
+    if gx is None or gy is None or tol is None or run["goal_psi"] is None:
+        # A run whose DockingGoal the log does not hold: nothing to draw, the rest still is.
+        print(f"harbour report: run {run['run_id']} has no berth in the log; drawn without it",
+              file=sys.stderr)
+        return
     dx, dy = tol * abs(gx), tol * abs(gy)
     ax.add_patch(Rectangle((gy - dy, gx - dx), 2 * dy, 2 * dx, fill=False, ec="k", lw=1.2,
                            label=f"berth ±{tol * 100:.0f} %"))
