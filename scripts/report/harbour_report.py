@@ -102,7 +102,7 @@ def campaign_figure(db, condition, commander, path, exclude=()):
     for i, run in enumerate(runs):
         rows = read_run_rows(db, run["run_id"])
         c = cmap(i / max(1, len(runs) - 1))
-        label = f"{run['psi0'] * DEG:+.0f}°"
+        label = f"{run['psi0'] * DEG:+.0f}°" if run["psi0"] is not None else f"run {run['run_id']}"
         ax.plot(rows["y"], rows["x"], color=c, lw=1, label=label)
         axd.plot(rows["t"], rows["rudder_deg"], color=c, lw=0.8)
         axn.plot(rows["t"], rows["rpm"], color=c, lw=0.8)
@@ -257,7 +257,10 @@ def prediction_figure(db, case, path):
     chart_axes(ax)
     ax.legend(loc="upper left", fontsize=8)
     verdict = "docked" if case.get("docked") else "not docked"
-    ax.set_title(f"{case['name']}: from ψ0 = {run['psi0'] * DEG:+.1f}°, {verdict} "
+    # A run whose RunControl the log does not hold has no initial state: the case's own text.
+    start = (f"ψ0 = {run['psi0'] * DEG:+.1f}°" if run["psi0"] is not None
+             else case.get("initial_text", "an unlogged start"))
+    ax.set_title(f"{case['name']}: from {start}, {verdict} "
                  f"at {(case.get('time_s') or float('nan')):.1f} s")
     specs = (("u", "u (m/s)"), ("psi_deg", "ψ (°)"), ("rudder_deg", "δ (°)"), ("rpm", "rpm"))
     for i, (k, label) in enumerate(specs):
