@@ -146,20 +146,26 @@ struct cosim_session::impl {
         }
     }
 
+    // The session's run client on `dds_config`, woken by the shutdown signals, started.
+    std::unique_ptr<client::client_node> new_client(const std::string& dds_config)
+    {
+        client::client_options co;
+        co.domain = static_cast<dds_domainid_t>(o.domain);
+        co.name = "campaign";
+        co.dds_config = dds_config;
+        auto c = std::make_unique<client::client_node>(co);
+        signals->notify(c->node().wake_guard());
+        c->start();
+        return c;
+    }
+
     // Attached: the client alone, on the deployment's configuration, until the processes a run
     // needs have announced themselves.
     void attach(const std::string& loopback_uri)
     {
         const auto t_start = steady::now();
         const char* env = std::getenv("CYCLONEDDS_URI");
-        client::client_options co;
-        co.domain = static_cast<dds_domainid_t>(o.domain);
-        co.name = "campaign";
-        co.dds_config = env != nullptr && *env != '\0' ? std::string(env) : loopback_uri;
-        auto c = std::make_unique<client::client_node>(co);
-        signals->notify(c->node().wake_guard());
-        c->start();
-        client = std::move(c);
+        client = new_client(env != nullptr && *env != '\0' ? std::string(env) : loopback_uri);
         using protocol::role;
         std::vector<std::pair<role, const char*>> needed = {
             {role::plant, "a plant"}, {role::commander, "a commander"}, {role::logger, "a logger"}};
@@ -405,13 +411,8 @@ cosim_session::cosim_session(session_options options)
     logger_spec.nice = 10;
     s.logger = &s.children.start(std::move(logger_spec), sink);
     {
-        client::client_options co;
-        co.domain = static_cast<dds_domainid_t>(o.domain);
-        co.name = "campaign";
-        co.dds_config = uri; // our own participant: pinned to loopback without touching our env
-        auto c = std::make_unique<client::client_node>(co);
-        s.signals->notify(c->node().wake_guard());
-        c->start();
+        // Our own participant: pinned to loopback without touching our environment.
+        auto c = s.new_client(uri);
         std::lock_guard lock(s.dead_mutex);
         s.client = std::move(c);
         for (const auto& [name, how] : s.early_exits) {

@@ -179,7 +179,9 @@ async function main() {
   await a.selectOption('#start-condition', 'calm');
   await a.click('#start');
   await a.waitForFunction(() => document.getElementById('map').dataset.boatX !== undefined, null, {timeout: 10000});
-  check('the live boat appears on the map after Start', true, 'at x ' + (await dataset(a, '#map')).boatX + ' m');
+  const first = await dataset(a, '#map');
+  check('the live boat appears on the map after Start', Number.isFinite(Number(first.boatX)) && Number.isFinite(Number(first.boatPx)),
+    'at x ' + first.boatX + ' m, drawn at ' + first.boatPx + ' px');
 
   await a.check('input[name="mode"][value="manual"]');
   const dragged = await drag_slider(a, '#rudder', command_rudder_deg);
