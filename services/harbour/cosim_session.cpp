@@ -21,6 +21,7 @@
 #include <netinet/in.h>
 #include <string>
 #include <sys/socket.h>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 
@@ -208,7 +209,46 @@ struct cosim_session::impl {
             }
         }
         commander_name = find(role::commander)->name;
+        await_run_links(deadline);
         discovery_s = std::chrono::duration<double>(steady::now() - t_start).count();
+    }
+
+    // RunControl and DockingGoal are latched with one sample per vessel: a reader whose link from
+    // the client comes up only after the second START gets that run's and never the first's (the
+    // logger then holds a run with states but no condition or berth). So the first START waits
+    // until every announced process that reads them (monitors aside) has both links up. Returns
+    // what is still missing ("" when nothing is).
+    std::string unlinked() const
+    {
+        namespace ep = protocol::endpoint;
+        const auto& t = client->presence().peers();
+        for (const auto& p : t.peers()) {
+            if (p.has(protocol::role::monitor) || p.has(protocol::role::client)) {
+                continue;
+            }
+            for (const auto& [w, r, what] :
+                {std::tuple{ep::control_writer, ep::control_reader, "RunControl"},
+                    std::tuple{ep::goal_writer, ep::goal_reader, "DockingGoal"}}) {
+                if ((p.endpoints & r) != 0 && !t.link(t.self(), w, p.id, r)) {
+                    return std::string(what) + " to " + t.describe(p.id);
+                }
+            }
+        }
+        return {};
+    }
+
+    void await_run_links(steady::time_point deadline)
+    {
+        while (!client->pump_until([&] { return unlinked().empty(); }, deadline - steady::now())) {
+            if (interrupted_signal() != 0) {
+                throw std::runtime_error("interrupted");
+            }
+            if (steady::now() >= deadline) {
+                auto lock = client->node().lock();
+                throw std::runtime_error("not linked within the start-up time on domain "
+                    + std::to_string(o.domain) + ": " + unlinked());
+            }
+        }
     }
 
     // Runs the client's loop until every named process has announced itself; throws when one
@@ -427,6 +467,7 @@ cosim_session::cosim_session(session_options options)
         names.push_back("nav");
     }
     s.await_presence(names);
+    s.await_run_links(steady::now() + announce_timeout);
     if (o.gpsd) {
         // -N foreground, -n poll the source without a client, -b read-only (never configure
         // the "receiver"), -S its port; it listens on loopback only.

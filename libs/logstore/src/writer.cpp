@@ -788,6 +788,11 @@ std::optional<run_verdict> writer::finish_run(
             detail += describe_missing(stream_names[n.stream], holes, n.last);
         }
     }
+    if (!truth && t.mode.empty()) {
+        // No RunControl START logged: the run's condition, initial state and commander are
+        // unknown, so the states cannot be used as a run (and a late START may still come).
+        detail = "run control: not logged" + (detail.empty() ? "" : "; " + detail);
+    }
     v.complete = detail.empty();
     if (!v.complete && !force) {
         return std::nullopt;

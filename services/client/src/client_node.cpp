@@ -53,6 +53,8 @@ struct client_node::impl {
         out.goal = &w_goal;
         out.control = &w_control;
         presence.add(ep::event_reader, r_event);
+        presence.add(ep::control_writer, w_control);
+        presence.add(ep::goal_writer, w_goal);
         n.on_trigger(c_event, [this] { take_events(); });
         n.on_timer([this](clock::time_point now) { tick(now); },
             [this]() -> std::optional<clock::time_point> {

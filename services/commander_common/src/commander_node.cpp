@@ -91,6 +91,8 @@ struct commander_node::impl {
         out.command = &w_command;
         out.event = &w_event;
         presence.add(ep::state_reader, r_state);
+        presence.add(ep::control_reader, r_control);
+        presence.add(ep::goal_reader, r_goal);
         if (!opt.shadow) {
             presence.add(ep::command_writer, w_command);
             presence.add(ep::event_writer, w_event);

@@ -159,6 +159,8 @@ struct logger_node::impl {
         presence.add(ep::wave_reader, r_wave);
         presence.add(ep::event_reader, r_event);
         presence.add(ep::event_writer, w_event);
+        presence.add(ep::control_reader, r_control);
+        presence.add(ep::goal_reader, r_goal);
         for (const dds::read_condition* c :
             {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event, &c_truth}) {
             n.on_trigger(*c, [this] { on_data(); });

@@ -154,6 +154,7 @@ struct nav_node::impl {
     {
         presence.add(ep::state_writer, w_state);
         presence.add(ep::event_reader, r_event);
+        presence.add(ep::control_reader, r_control);
         n.on_trigger(c_control, [this] { take_controls(); });
         n.on_trigger(c_event, [this] { take_events(); });
         n.on_timer([this](steady::time_point now) { tick(now); }, [this] { return next_pub; });

@@ -118,6 +118,7 @@ struct plant_node::impl {
         presence.add(ep::wave_reader, r_wave);
         presence.add(ep::event_writer, w_event);
         presence.add(ep::event_reader, r_event);
+        presence.add(ep::control_reader, r_control);
         presence.on_change([this] { on_peers(); });
 
         // Fixed order on a loop wake: the ends of runs first (a commander's DOCKED and the next

@@ -67,6 +67,7 @@ struct wave_node::impl {
         presence.add(ep::state_reader, r_state);
         presence.add(ep::wave_writer, w_wave);
         presence.add(ep::event_writer, w_event);
+        presence.add(ep::control_reader, r_control);
         // Controls first, so a START and the states that follow it in one wake are handled in
         // the order they were meant (states that overtake their START wait for it anyway).
         n.on_trigger(c_control, [this] { take_controls(); });

@@ -90,6 +90,10 @@ protected:
                               "0.01", "--validation-fraction", "0", "--out", model.string()},
                     240);
             ASSERT_EQ(t.status, 0) << describe(t);
+            // Every run of the campaign made it into the log whole: a run whose RunControl the
+            // logger missed has no condition and would be left out, and the model trained
+            // without it does not dock from 15°.
+            ASSERT_THAT(t.out, HasSubstr(", 5 runs,")) << describe(t);
             std::ofstream(dir / "stamp") << stamp;
         }
         ::flock(lock, LOCK_UN);

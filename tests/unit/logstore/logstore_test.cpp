@@ -793,6 +793,30 @@ TEST_F(logstore_test, a_commander_end_needs_the_state_after_the_last_command)
     EXPECT_FALSE(r.run(boat, 1)->complete_detail.has_value());
 }
 
+// A run whose RunControl START never reached the logger (its latched sample replaced by the next
+// run's before the logger matched) has states and commands but no condition or initial state: it
+// is incomplete, and becomes complete when the START arrives after all.
+TEST_F(logstore_test, a_run_without_its_run_control_is_incomplete)
+{
+    ls::writer w(db());
+    write_samples(w, boat, 1, {10, 9});
+    end_run(w, boat, 1, ls::outcome_docked, 9, "pilot");
+    EXPECT_FALSE(w.finish_run(boat, 1, false)); // the START may still come
+    const auto forced = w.finish_run(boat, 1, true);
+    ASSERT_TRUE(forced);
+    EXPECT_FALSE(forced->complete);
+    EXPECT_EQ(forced->detail, "run control: not logged");
+    {
+        const ls::reader r(db());
+        EXPECT_EQ(r.run(boat, 1)->complete, std::optional<bool>(false));
+    }
+    w.begin_run(make_run(1, 0));
+    const auto later = w.finish_run(boat, 1, false);
+    ASSERT_TRUE(later);
+    EXPECT_TRUE(later->complete);
+    EXPECT_EQ(later->detail, "");
+}
+
 TEST_F(logstore_test, a_plant_end_is_the_last_state)
 {
     ls::writer w(db());

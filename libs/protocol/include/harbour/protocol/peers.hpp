@@ -38,7 +38,13 @@ inline constexpr std::uint32_t wave_reader = 1u << 4;
 inline constexpr std::uint32_t wave_writer = 1u << 5;
 inline constexpr std::uint32_t event_reader = 1u << 6;
 inline constexpr std::uint32_t event_writer = 1u << 7;
-inline constexpr int count = 8;
+// RunControl and DockingGoal: latched, so a reader matched late gets only each vessel's latest;
+// a client waits for these links to its logger before the first START.
+inline constexpr std::uint32_t control_reader = 1u << 8;
+inline constexpr std::uint32_t control_writer = 1u << 9;
+inline constexpr std::uint32_t goal_reader = 1u << 10;
+inline constexpr std::uint32_t goal_writer = 1u << 11;
+inline constexpr int count = 12;
 } // namespace endpoint
 
 inline constexpr std::uint32_t role_bit(role r)
