@@ -129,11 +129,16 @@ int run_status(int argc, char** argv)
     std::printf("domain %d: %zu processes\n", static_cast<int>(domain), peers.peers().size());
     for (const auto& p : peers.peers()) {
         const auto l = peers.status(p.id);
-        std::printf("  %-14s %-18s vessel %-8s %s\n", p.name.c_str(), roles_of(p.roles).c_str(),
+        // A commander with a network: the model in force, so a published update can be seen taken.
+        const std::string model = p.model_id.empty()
+            ? std::string()
+            : "  model " + p.model_id + " v" + std::to_string(p.model_version);
+        std::printf("  %-14s %-18s vessel %-8s %s%s\n", p.name.c_str(), roles_of(p.roles).c_str(),
             p.vessel.empty() ? "*" : p.vessel.c_str(),
             l == hp::liveness::alive           ? "alive"
                 : l == hp::liveness::not_alive ? "not alive"
-                                               : "gone");
+                                               : "gone",
+            model.c_str());
     }
     if (expected.empty()) {
         return harbour::common::exit_ok;
