@@ -130,10 +130,19 @@ services:
       timeout: 10s
       retries: 3
 
+  # Flies /models/$HARBOUR_MODEL when the volume holds it; otherwise it starts without a network
+  # (rpm 0) until the train job publishes one.
   controller:
     <<: *harbour
     profiles: [gnss, hil]
-    command: [harbour-controller, --domain, "${HARBOUR_DOMAIN:-42}", --model, "/models/${HARBOUR_MODEL:-calm.json}"]
+    environment:
+      CYCLONEDDS_URI: file:///etc/harbour/dds/${HARBOUR_DDS:-cyclonedds-loopback.xml}
+      HARBOUR_MODEL: ${HARBOUR_MODEL:-calm.json}
+    entrypoint: [sh, -c]
+    command:
+      - >-
+        m=/models/$$HARBOUR_MODEL; if [ -f "$$m" ]; then set -- --model "$$m"; fi;
+        exec harbour-controller --domain "${HARBOUR_DOMAIN:-42}" "$$@"
     restart: on-failure
     healthcheck:
       test: [CMD, harbour, status, --domain, "${HARBOUR_DOMAIN:-42}", --expect, controller, --timeout, "5"]
@@ -162,10 +171,20 @@ services:
     depends_on: [gpsd]
 
   # One-shot: trains on what the log holds and publishes the model to running controllers.
+  # HARBOUR_TRAIN_FLAGS: more `harbour train` flags (e.g. "--epochs 1000 --seed 1"). It exits 0
+  # once a running controller has taken the model (1 when none did; the file is written anyway).
   train:
     <<: *harbour
     profiles: [train]
-    command: [harbour, train, --db, /data/harbour.db, --condition, calm, --out, /models/calm.json, --publish, --domain, "${HARBOUR_DOMAIN:-42}"]
+    environment:
+      CYCLONEDDS_URI: file:///etc/harbour/dds/${HARBOUR_DDS:-cyclonedds-loopback.xml}
+      HARBOUR_MODEL: ${HARBOUR_MODEL:-calm.json}
+      HARBOUR_TRAIN_FLAGS: ${HARBOUR_TRAIN_FLAGS:-}
+    entrypoint: [sh, -c]
+    command:
+      - >-
+        exec harbour train --db /data/harbour.db --condition calm --out "/models/$$HARBOUR_MODEL"
+        --publish --domain "${HARBOUR_DOMAIN:-42}" $$HARBOUR_TRAIN_FLAGS
     restart: "no"
 
 volumes:

@@ -173,6 +173,9 @@ struct cosim_session::impl {
         if (o.with_waves) {
             needed.emplace_back(role::wave, "a wave provider");
         }
+        if (o.feed == "nmea") {
+            needed.emplace_back(role::nav, "a navigation feed (harbour-nav)");
+        }
         const auto find = [&](role r) -> const protocol::presence* {
             for (const auto& p : client->presence().peers().peers()) {
                 if ((p.roles & protocol::role_bit(r)) != 0) {

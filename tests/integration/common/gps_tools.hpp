@@ -6,6 +6,7 @@
 #include <arpa/inet.h>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <optional>
@@ -109,6 +110,35 @@ public:
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
         return status_;
+    }
+
+    // Whether gpsfake's gpsd accepts connections on 127.0.0.1:`port` within `timeout`. gpsfake
+    // feeds its log as soon as that gpsd is up, whether or not a client is there: a client
+    // started earlier waits out its reconnection back-off (0.5, 1, 2, 4 s) and can miss a short
+    // log whole on a loaded machine.
+    static bool wait_listening(unsigned port, std::chrono::milliseconds timeout)
+    {
+        const auto deadline = std::chrono::steady_clock::now() + timeout;
+        for (;;) {
+            const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+            sockaddr_in a{};
+            a.sin_family = AF_INET;
+            a.sin_port = htons(static_cast<std::uint16_t>(port));
+            a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+            const bool up = fd >= 0
+                && ::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0;
+            if (fd >= 0) {
+                ::close(fd);
+            }
+            if (up) {
+                return true;
+            }
+            if (std::chrono::steady_clock::now() >= deadline) {
+                return false;
+            }
+            // A port that nobody listens on yet has nothing to wait on but time.
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
     }
 
 private:

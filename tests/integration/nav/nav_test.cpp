@@ -397,6 +397,7 @@ TEST(nav_node, gpsd_logs_end_at_the_golden_last_fix)
         gpsfake fake(
             {"-P", std::to_string(port), "-c", std::to_string(cycle), "-1", "-W", "5", log},
             suite.path("gpsfake_" + name + ".log"));
+        ASSERT_TRUE(gpsfake::wait_listening(port, 30s)) << "gpsfake's gpsd never listened";
         auto nav = suite.start(HARBOUR_NAV_EXE, "nav_gpsd_" + name, domain++,
             {"--gpsd", "127.0.0.1:" + std::to_string(port), "--origin",
                 origin_flag(*truth.first_fix), "--stale-after", "30"});

@@ -234,4 +234,29 @@ TEST_F(up_test, the_shipped_dashboard_launch_file_loads)
     EXPECT_NE(out.find("--http 127.0.0.1:8080"), std::string::npos) << out;
 }
 
+// The two-host pair: the boat has no plant and no dashboard, the shore no commander; both take
+// their DDS configuration from the shipped two-host file.
+TEST_F(up_test, the_shipped_boat_and_shore_launch_files_load)
+{
+    auto b = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/boat.toml", {"--print"});
+    ASSERT_TRUE(b->wait().success()) << output();
+    auto out = output();
+    for (const char* name : {"[logger]", "[nav]", "[controller]"}) {
+        EXPECT_NE(out.find(name), std::string::npos) << out;
+    }
+    EXPECT_EQ(out.find("[plant]"), std::string::npos) << out;
+    EXPECT_EQ(out.find("[dashboard]"), std::string::npos) << out;
+    EXPECT_NE(out.find("dds/two-host.xml"), std::string::npos) << out;
+    const auto boat_part = out.size();
+    auto s = up(std::string(HARBOUR_SOURCE_DIR) + "/deploy/launch/shore.toml", {"--print"});
+    ASSERT_TRUE(s->wait().success()) << output();
+    out = output().substr(boat_part);
+    for (const char* name : {"[logger]", "[dashboard]"}) {
+        EXPECT_NE(out.find(name), std::string::npos) << out;
+    }
+    EXPECT_EQ(out.find("[controller]"), std::string::npos) << out;
+    EXPECT_EQ(out.find("[nav]"), std::string::npos) << out;
+    EXPECT_NE(out.find("dds/two-host.xml"), std::string::npos) << out;
+}
+
 } // namespace
