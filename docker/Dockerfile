@@ -6,7 +6,7 @@
 #   podman build -f docker/Dockerfile --build-arg BASE=localhost/bookworm-min -t harbour .
 #
 # BASE: any Debian 12 image; the default needs a registry, localhost/bookworm-min is made from
-# Debian's archive with debootstrap where there is none (scripts/container-base.sh).
+# Debian's archive with debootstrap where there is none (scripts/containers.sh --base).
 ARG BASE=debian:bookworm-slim
 
 FROM ${BASE} AS build

@@ -72,6 +72,13 @@ export CYCLONEDDS_URI=file://$src/deploy/dds/two-host.xml
 export HARBOUR_BOAT_ADDRESS=$boat_addr HARBOUR_SHORE_ADDRESS=$shore_addr
 on_boat() { HARBOUR_DDS_INTERFACE=$boat_if ip netns exec "$boat_ns" "$@"; }
 on_shore() { HARBOUR_DDS_INTERFACE=$shore_if ip netns exec "$shore_ns" "$@"; }
+# In the background, as the program itself (`ip netns exec` execs it), so that $! is its pid.
+boat_bg() { # LOG PROGRAM ARGS...
+  local log=$1
+  shift
+  (export HARBOUR_DDS_INTERFACE=$boat_if; exec ip netns exec "$boat_ns" "$@" >"$log" 2>&1) &
+  pids+=($!)
+}
 
 # Training data from earlier runs: a small pilot campaign, on this host's loopback.
 CYCLONEDDS_URI=file://$src/deploy/dds/cyclonedds-loopback.xml \
@@ -80,12 +87,9 @@ CYCLONEDDS_URI=file://$src/deploy/dds/cyclonedds-loopback.xml \
 check "earlier runs logged" "$([[ $? == 0 ]] && echo 1 || echo 0)" "$(tail -1 "$work/campaign.log")"
 
 # The boat.
-on_boat "$bin/harbour-logger" --domain $domain --db "$work/boat.db" >"$work/boat-logger.log" 2>&1 &
-pids+=($!)
-on_boat "$bin/harbour-plant" --domain $domain --wait-for logger >"$work/boat-plant.log" 2>&1 &
-pids+=($!)
-on_boat "$bin/harbour-controller" --domain $domain >"$work/boat-controller.log" 2>&1 &
-pids+=($!)
+boat_bg "$work/boat-logger.log" "$bin/harbour-logger" --domain $domain --db "$work/boat.db"
+boat_bg "$work/boat-plant.log" "$bin/harbour-plant" --domain $domain --wait-for logger
+boat_bg "$work/boat-controller.log" "$bin/harbour-controller" --domain $domain
 
 # The shore: the shipped launch file on this test's domain, its files in the work directory.
 sed -e "s/\"42\"/\"$domain\"/g" "$src/deploy/launch/shore.toml" >"$work/shore.toml"
@@ -130,6 +134,18 @@ for side in boat shore; do
   check "the $side's log holds the run" \
     "$([[ $row =~ ^controller\ DOCKED\ 1\ [0-9]+$ ]] && echo 1 || echo 0)" "$row"
 done
+
+# Every process stops on SIGTERM while its network is still there, and exits 0.
+stopped=0
+for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+for p in "${pids[@]}"; do
+  for _ in $(seq 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  if ! kill -0 "$p" 2>/dev/null; then
+    wait "$p" && stopped=$((stopped + 1))
+  fi
+done
+check "every process exits 0 on SIGTERM" "$([[ $stopped == "${#pids[@]}" ]] && echo 1 || echo 0)" \
+  "$stopped of ${#pids[@]}"
 
 if [[ $failed != 0 ]]; then
   for f in "$work"/*.log "$work"/predict.err; do echo "== $f"; tail -5 "$f"; done
