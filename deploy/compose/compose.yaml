@@ -112,12 +112,22 @@ services:
     profiles: [dashboard]
     command: [harbour-controller, --domain, "${HARBOUR_DOMAIN:-42}", --shadow, --name, controller-shadow]
     restart: on-failure
+    healthcheck:
+      test: [CMD, harbour, status, --domain, "${HARBOUR_DOMAIN:-42}", --expect, controller-shadow, --timeout, "5"]
+      interval: 15s
+      timeout: 10s
+      retries: 3
 
   shadow-pilot:
     <<: *harbour
     profiles: [dashboard]
     command: [harbour-pilot, --domain, "${HARBOUR_DOMAIN:-42}", --shadow, --name, pilot-shadow]
     restart: on-failure
+    healthcheck:
+      test: [CMD, harbour, status, --domain, "${HARBOUR_DOMAIN:-42}", --expect, pilot-shadow, --timeout, "5"]
+      interval: 15s
+      timeout: 10s
+      retries: 3
 
   nav:
     <<: *harbour
@@ -155,12 +165,23 @@ services:
     profiles: [hil]
     command: [harbour-plant, --domain, "${HARBOUR_DOMAIN:-42}", --nmea-out, "tcp://127.0.0.1:10111", --harbour, /usr/share/harbour/harbours/example.toml, --fix-rate, "10", --heading-rate, "10"]
     restart: on-failure
+    healthcheck:
+      test: [CMD, harbour, status, --domain, "${HARBOUR_DOMAIN:-42}", --expect, plant, --timeout, "5"]
+      interval: 15s
+      timeout: 10s
+      retries: 3
 
   gpsd:
     <<: *harbour
     profiles: [hil]
     command: [gpsd, -N, -n, -b, -S, "2947", "tcp://127.0.0.1:10111"]
     restart: on-failure
+    # gpsd answers on its port (the image has python3, not gpsd's clients).
+    healthcheck:
+      test: [CMD, python3, -c, "import socket; socket.create_connection(('127.0.0.1', 2947), 2).close()"]
+      interval: 15s
+      timeout: 10s
+      retries: 3
     depends_on: [plant-hil]
 
   nav-hil:
@@ -168,6 +189,11 @@ services:
     profiles: [hil]
     command: [harbour-nav, --domain, "${HARBOUR_DOMAIN:-42}", --gpsd, "127.0.0.1:2947", --harbour, /usr/share/harbour/harbours/example.toml, --name, nav]
     restart: on-failure
+    healthcheck:
+      test: [CMD, harbour, status, --domain, "${HARBOUR_DOMAIN:-42}", --expect, nav, --timeout, "5"]
+      interval: 15s
+      timeout: 10s
+      retries: 3
     depends_on: [gpsd]
 
   # One-shot: trains on what the log holds and publishes the model to running controllers.
