@@ -38,6 +38,7 @@ int main(int argc, char** argv)
         const auto flags = harbour::node::read_common_flags(result);
         harbour::controller::controller_options opt;
         opt.commander.domain = flags.domain;
+        opt.commander.dds_config = harbour::node::dds_config(flags, "controller");
         opt.commander.vessel = flags.vessel;
         opt.commander.name = harbour::node::read_name_flag(result);
         opt.commander.listener_dispatch = harbour::node::read_dispatch_listener(result);

@@ -70,6 +70,7 @@ int main(int argc, char** argv)
         const auto flags = harbour::node::read_common_flags(result);
         harbour::dashboard::dashboard_options opt;
         opt.domain = flags.domain;
+        opt.dds_config = harbour::node::dds_config(flags, "dashboard");
         opt.name = harbour::node::read_name_flag(result);
         if (!flags.vessel.empty()) {
             opt.vessels = {flags.vessel};

@@ -6,7 +6,7 @@ file(GLOB harbour_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_
 list(APPEND harbour_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cosim_session.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli_flags.cpp)
 # Each subcommand declares what it links in cmd_<name>.cmake beside its source.
-set(HARBOUR_CLI_DEPS harbour::common cxxopts::cxxopts)
+set(HARBOUR_CLI_DEPS harbour::common harbour::security cxxopts::cxxopts)
 file(GLOB harbour_cli_dep_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cmake)
 foreach(f IN LISTS harbour_cli_dep_files)
   include(${f})

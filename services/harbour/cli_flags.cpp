@@ -3,9 +3,11 @@
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
 #include "harbour/launch/placement.hpp"
+#include "harbour/security/security.hpp"
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
@@ -85,6 +87,24 @@ void finish_output(std::FILE* out, const std::string& path)
     if (std::fflush(out) != 0 || std::ferror(out) != 0) {
         throw std::runtime_error("writing '" + path + "' failed: " + std::strerror(errno));
     }
+}
+
+void add_security_flag(cxxopts::Options& opts)
+{
+    opts.add_options("security")("security",
+        "DIR: every process joins with DDS-Security as its role, from the directory `harbour "
+        "security init` made (docs/security.md)",
+        cxxopts::value<std::string>());
+}
+
+std::string read_security_flag(const cxxopts::ParseResult& r)
+{
+    if (!r.count("security")) {
+        return {};
+    }
+    const std::string dir = std::filesystem::absolute(single_flag(r, "security")).string();
+    security::cyclone_fragment(dir, "operator"); // throws naming what is wrong
+    return dir;
 }
 
 } // namespace harbour::cli

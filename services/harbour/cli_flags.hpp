@@ -27,6 +27,12 @@ void add_pin_flag(cxxopts::Options& opts);
 // Reads it back, checked (common::input_error naming --pin).
 std::string read_pin_flag(const cxxopts::ParseResult& r);
 
+// --security DIR: DDS-Security from the directory `harbour security init` made. Read back as an
+// absolute path ("" when absent), checked: the directory holds the operator's identity and its
+// permissions are valid (common::input_error otherwise), before any process starts.
+void add_security_flag(cxxopts::Options& opts);
+std::string read_security_flag(const cxxopts::ParseResult& r);
+
 // Where a subcommand writes its table: "-" is standard output (never closed), else the file,
 // created or truncated. Throws common::input_error "--FLAG: cannot open 'PATH' for writing:
 // REASON" before anything is written.

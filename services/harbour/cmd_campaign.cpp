@@ -55,6 +55,7 @@ struct campaign_options {
     bool realtime = false;
     double warp = 1.0;
     bool attach = false;
+    std::string security_dir; // --security: DDS-Security for every process
     double attach_timeout_s = 60.0;
     int domain = -1;
     std::string vessel = "boat1";
@@ -169,6 +170,7 @@ campaign_options parse_options(int argc, char** argv)
         "the scenario's seed",
         cxxopts::value<std::string>())("h,help", "this help");
     harbour::cli::add_pin_flag(opts);
+    harbour::cli::add_security_flag(opts);
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Starts harbour-logger, harbour-plant, harbour-pilot (and harbour-wave for "
         "waves; siblings of this harbour) on deploy/dds/cyclonedds-loopback.xml "
@@ -242,6 +244,7 @@ campaign_options parse_options(int argc, char** argv)
         o.domain = 110 + static_cast<int>(::getpid() % 100);
     }
     o.attach = args.count("attach") > 0;
+    o.security_dir = harbour::cli::read_security_flag(args);
     if (o.attach) {
         o.attach_timeout_s = harbour::common::parse_number(
             args["attach-timeout"].as<std::string>(), "--attach-timeout");
@@ -431,6 +434,7 @@ int run_campaign(int argc, char** argv)
         = std::find(o.conditions.begin(), o.conditions.end(), harbour::scenario::condition::waves)
         != o.conditions.end();
     so.attach = o.attach;
+    so.security_dir = o.security_dir;
     so.attach_timeout_s = o.attach_timeout_s;
     harbour::cli::cosim_session session(so);
     if (o.attach) {

@@ -55,6 +55,7 @@ struct predict_options {
     double warp = 1.0;
     std::string harbour_file;
     bool attach = false; // fly the controller already running on `domain` (its own model)
+    std::string security_dir; // --security: DDS-Security for every process
     double attach_timeout_s = 60.0;
     harbour::scenario::scenario sc;
 };
@@ -115,6 +116,7 @@ predict_options parse_options(int argc, char** argv)
         "--feed nmea: harbour file with the datum (default: the shipped example)",
         cxxopts::value<std::string>())("h,help", "this help");
     harbour::cli::add_pin_flag(opts);
+    harbour::cli::add_security_flag(opts);
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Exit status: 0 docked, 1 not docked (TIMEOUT, FAULT, ABORTED), 2 bad "
         "input.\n--json prints {docked, time_s, steps, final {x, y, psi_deg, u}, "
@@ -125,6 +127,7 @@ predict_options parse_options(int argc, char** argv)
     const auto& args = *parsed;
     predict_options o;
     o.attach = args.count("attach") != 0;
+    o.security_dir = harbour::cli::read_security_flag(args);
     if (!args.count("model") && !o.attach) {
         throw harbour::common::input_error("--model FILE is required");
     }
@@ -331,6 +334,7 @@ int run_predict(int argc, char** argv)
     so.commander = "controller";
     so.model = o.model.empty() ? std::string() : fs::absolute(o.model).string();
     so.attach = o.attach;
+    so.security_dir = o.security_dir;
     so.attach_timeout_s = o.attach_timeout_s;
     so.feed = o.feed;
     so.gpsd = o.gpsd;

@@ -1,1 +1,1 @@
-list(APPEND HARBOUR_CLI_DEPS harbour::client)
+list(APPEND HARBOUR_CLI_DEPS harbour::client harbour::security)

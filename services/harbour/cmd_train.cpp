@@ -23,6 +23,7 @@
 #include "harbour/node/convert.hpp"
 #include "harbour/node/presence.hpp"
 #include "harbour/protocol/peers.hpp"
+#include "harbour/security/security.hpp"
 
 #include <cxxopts.hpp>
 
@@ -73,6 +74,7 @@ struct train_config {
     std::string model_id;
     std::uint32_t model_version = 0;
     double publish_wait_s = 10.0;
+    std::string security_dir; // --security: publish with DDS-Security as the trainer
 };
 
 std::string flag_value(const cxxopts::ParseResult& args, const char* name)
@@ -138,6 +140,8 @@ train_config parse_options(int argc, char** argv)
          cxxopts::value<std::string>())
         ("model-version", "--publish: version of model-id (default: seconds since 1970, so a "
          "later training is newer)", cxxopts::value<std::string>())
+        ("security", "--publish: with DDS-Security as the trainer role (harbour security init)",
+            cxxopts::value<std::string>())
         ("publish-wait", "--publish: wait this long for a controller to receive it (s)",
          cxxopts::value<std::string>()->default_value("10"))
         ("h,help", "this help");
@@ -246,6 +250,13 @@ train_config parse_options(int argc, char** argv)
     }
     c.quiet = args.count("quiet") > 0;
     c.publish = args.count("publish") > 0;
+    if (args.count("security")) {
+        if (!c.publish) {
+            throw input_error("--security is only used with --publish");
+        }
+        c.security_dir = std::filesystem::absolute(harbour::cli::single_flag(args, "security"));
+        harbour::security::cyclone_fragment(c.security_dir, "trainer");
+    }
     if (c.publish) {
         if (!args.count("domain")) {
             throw input_error("--publish needs --domain (the controllers' DDS domain id)");
@@ -605,6 +616,12 @@ std::size_t publish_model(const train_config& c, const ann::model& m)
         config = "file://"
             + harbour::config::find_share_file(
                 "dds/cyclonedds-loopback.xml", harbour::cli::executable_dir());
+    }
+    if (!c.security_dir.empty()) {
+        const char* env = std::getenv("CYCLONEDDS_URI");
+        config = harbour::security::participant_config(
+            config.empty() && env != nullptr ? std::string(env) : config, c.security_dir,
+            "trainer");
     }
     const std::string text = ann::to_text(m);
     model_publisher pub(static_cast<dds_domainid_t>(c.domain), config, c.vessel);

@@ -74,6 +74,7 @@ int run_up(int argc, char** argv)
         cxxopts::value<std::string>())("print", "print each process's command line and exit")(
         "grace", "seconds between SIGTERM and SIGKILL when stopping (s)",
         cxxopts::value<double>()->default_value("3"))("h,help", "this help");
+    harbour::cli::add_security_flag(opts);
     opts.parse_positional({"file"});
     const auto parsed = harbour::cli::parse_or_help(
         opts, argc, argv, "Launch file format: see deploy/launch/calm.toml.\n");
@@ -90,8 +91,17 @@ int run_up(int argc, char** argv)
         throw harbour::common::input_error("--grace: must be in [0, 600] s");
     }
     const auto grace = std::chrono::milliseconds(static_cast<long>(grace_s * 1000.0));
-    const auto file = harbour::launch::load_launch_file(
+    auto file = harbour::launch::load_launch_file(
         resolve_launch_file(args["file"].as<std::string>()), harbour::cli::executable_dir());
+    // --security: every harbour service joins as its own role (its --security flag).
+    if (const auto dir = harbour::cli::read_security_flag(args); !dir.empty()) {
+        for (auto& p : file.processes) {
+            const auto base = std::filesystem::path(p.executable).filename().string();
+            if (base.rfind("harbour-", 0) == 0) {
+                p.args.insert(p.args.end(), {"--security", dir});
+            }
+        }
+    }
     if (args.count("print")) {
         for (const auto& p : file.processes) {
             std::cout << "[" << p.name << "] " << command_line(p) << '\n';

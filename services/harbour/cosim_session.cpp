@@ -10,6 +10,7 @@
 #include "harbour/launch/placement.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
+#include "harbour/security/security.hpp"
 
 #include <arpa/inet.h>
 #include <atomic>
@@ -153,7 +154,9 @@ struct cosim_session::impl {
         client::client_options co;
         co.domain = static_cast<dds_domainid_t>(o.domain);
         co.name = "campaign";
-        co.dds_config = dds_config;
+        co.dds_config = o.security_dir.empty()
+            ? dds_config
+            : security::participant_config(dds_config, o.security_dir, "operator");
         auto c = std::make_unique<client::client_node>(co);
         signals->notify(c->node().wake_guard());
         c->start();
@@ -371,6 +374,9 @@ cosim_session::cosim_session(session_options options)
         }
         if (!o.config.empty()) {
             a.insert(a.end(), {"--config", o.config});
+        }
+        if (!o.security_dir.empty()) {
+            a.insert(a.end(), {"--security", o.security_dir});
         }
         a.insert(a.end(), extra.begin(), extra.end());
         return a;

@@ -50,6 +50,8 @@ struct session_options {
     // announced themselves, for at most `attach_timeout_s`, and stops nothing at the end. Its
     // participant uses $CYCLONEDDS_URI when set (the deployment's configuration), else the
     // loopback one. `db` must be the file that logger writes (the run ids follow its runs).
+    // DDS-Security (harbour security init): every child joins as its role, the client as operator.
+    std::string security_dir;
     bool attach = false;
     double attach_timeout_s = 60.0;
 };

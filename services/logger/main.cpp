@@ -36,6 +36,7 @@ int main(int argc, char** argv)
         (void)harbour::node::load_ship(flags.config);
         harbour::logger::logger_options opt;
         opt.domain = flags.domain;
+        opt.dds_config = harbour::node::dds_config(flags, "logger");
         opt.vessel = flags.vessel;
         opt.db_path = result["db"].as<std::string>();
         opt.batching.batch_interval = std::chrono::milliseconds(harbour::common::parse_integer(

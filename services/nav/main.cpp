@@ -67,6 +67,7 @@ int main(int argc, char** argv)
         const auto flags = harbour::node::read_common_flags(result);
         nav_node::nav_options opt;
         opt.domain = flags.domain;
+        opt.dds_config = harbour::node::dds_config(flags, "nav");
         if (!flags.vessel.empty()) {
             opt.vessel = flags.vessel;
         }

@@ -33,6 +33,7 @@ int main(int argc, char** argv)
         const auto ship = harbour::node::load_ship(flags.config);
         harbour::commander::commander_options opt;
         opt.domain = flags.domain;
+        opt.dds_config = harbour::node::dds_config(flags, "pilot");
         opt.vessel = flags.vessel;
         opt.name = harbour::node::read_name_flag(result);
         opt.source = harbour::commander::command_source::pilot;

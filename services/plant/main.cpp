@@ -59,6 +59,7 @@ int main(int argc, char** argv)
         const auto flags = harbour::node::read_common_flags(result);
         harbour::plant::plant_options opt;
         opt.domain = flags.domain;
+        opt.dds_config = harbour::node::dds_config(flags, "plant");
         opt.vessel = flags.vessel;
         opt.ship = harbour::node::load_ship(flags.config);
         opt.name = harbour::node::read_name_flag(result);

@@ -25,6 +25,7 @@ int main(int argc, char** argv)
         const auto flags = harbour::node::read_common_flags(result);
         harbour::wave_node::wave_options opt;
         opt.domain = flags.domain;
+        opt.dds_config = harbour::node::dds_config(flags, "wave");
         opt.vessel = flags.vessel;
         opt.hull = harbour::scenario::hull_from_ship(harbour::node::load_ship(flags.config));
         opt.name = harbour::node::read_name_flag(result);

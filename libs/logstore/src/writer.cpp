@@ -788,7 +788,7 @@ std::optional<run_verdict> writer::finish_run(
             detail += describe_missing(stream_names[n.stream], holes, n.last);
         }
     }
-    if (!truth && t.mode.empty()) {
+    if (!truth && t.mode.empty() && t.condition.empty()) {
         // No RunControl START logged: the run's condition, initial state and commander are
         // unknown, so the states cannot be used as a run (and a late START may still come).
         detail = "run control: not logged" + (detail.empty() ? "" : "; " + detail);

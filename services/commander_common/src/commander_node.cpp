@@ -66,7 +66,7 @@ struct commander_node::impl {
     impl(commander_options o, std::unique_ptr<policy> p)
         : opt(std::move(o))
         , pol(std::move(p))
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_state(n.pp())
         , t_command(n.pp(),
               opt.shadow ? dds::shadow_command_topic_name

@@ -160,7 +160,7 @@ struct dashboard_node::impl {
 
     explicit impl(dashboard_options o)
         : opt(std::move(o))
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_state(n.pp())
         , t_view(n.pp(), dds::state_view_topic_name)
         , t_command(n.pp())

@@ -129,7 +129,7 @@ struct logger_node::impl {
     explicit impl(logger_options o)
         : opt(std::move(o))
         , writer(opt.db_path, opt.batching)
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_state(n.pp())
         , t_command(n.pp())
         , t_wave(n.pp())

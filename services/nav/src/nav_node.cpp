@@ -134,7 +134,7 @@ struct nav_node::impl {
 
     explicit impl(nav_options o)
         : opt(std::move(o))
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_control(n.pp())
         , t_event(n.pp())
         , t_state(n.pp())

@@ -4,12 +4,16 @@
 #include "harbour/common/parse.hpp"
 #include "harbour/common/version.hpp"
 #include "harbour/config/ship_file.hpp"
+#include "harbour/security/security.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <unistd.h>
 
 namespace harbour::node {
 
@@ -24,6 +28,13 @@ void add_common_flags(cxxopts::Options& options)
         "trace, debug, info, warn, error, critical or off",
         cxxopts::value<std::string>()->default_value("info"))("h,help", "print this help and exit")(
         "version", "print the version and exit");
+    options.add_options("security")("security",
+        "DIR: join with DDS-Security as this process's role, from the directory `harbour "
+        "security init` made (docs/security.md)",
+        cxxopts::value<std::string>()->default_value(""))("security-role",
+        "ROLE: with --security, join as another role (plant, nav, wave, controller, pilot, "
+        "logger, dashboard, trainer, operator)",
+        cxxopts::value<std::string>()->default_value(""));
 }
 
 common_flags read_common_flags(const cxxopts::ParseResult& result)
@@ -37,6 +48,11 @@ common_flags read_common_flags(const cxxopts::ParseResult& result)
     }
     f.config = result["config"].as<std::string>();
     f.log_level = result["log-level"].as<std::string>();
+    f.security_dir = result["security"].as<std::string>();
+    f.security_role = result["security-role"].as<std::string>();
+    if (!f.security_role.empty() && f.security_dir.empty()) {
+        throw common::input_error("--security-role: only with --security DIR");
+    }
     static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
     bool known = false;
     for (const char* l : levels) {
@@ -148,6 +164,34 @@ int guarded_main(const char* prog, const std::function<int()>& body)
         std::fprintf(stderr, "%s: %s\n", prog, e.what());
         return common::exit_failure;
     }
+}
+
+std::string dds_config(const std::string& security_dir, std::string_view role)
+{
+    if (security_dir.empty()) {
+        return {};
+    }
+    // Never Cyclone's defaults (every interface, multicast) for a secured process either.
+    std::string base;
+    if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && *env != '\0') {
+        base = env;
+    } else {
+        char exe[4096];
+        const auto n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+        const std::string dir = n > 0
+            ? std::filesystem::path(std::string(exe, static_cast<std::size_t>(n)))
+                  .parent_path()
+                  .string()
+            : std::string(".");
+        base = "file://" + config::find_share_file("dds/cyclonedds-loopback.xml", dir);
+    }
+    return security::participant_config(base, security_dir, role);
+}
+
+std::string dds_config(const common_flags& flags, std::string_view own_role)
+{
+    return dds_config(flags.security_dir,
+        flags.security_role.empty() ? own_role : std::string_view(flags.security_role));
 }
 
 } // namespace harbour::node

@@ -66,7 +66,7 @@ struct plant_node::impl {
 
     explicit impl(plant_options o)
         : opt(std::move(o))
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_control(n.pp())
         , t_state(n.pp())
         , t_command(n.pp())

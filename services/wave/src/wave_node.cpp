@@ -47,7 +47,7 @@ struct wave_node::impl {
 
     explicit impl(wave_options o)
         : opt(std::move(o))
-        , n(opt.domain)
+        , n(opt.domain, opt.dds_config)
         , t_control(n.pp())
         , t_state(n.pp())
         , t_wave(n.pp())

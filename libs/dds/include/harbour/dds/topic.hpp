@@ -63,6 +63,24 @@ inline bool same_guid(const dds_guid_t& a, const dds_guid_t& b)
     return true;
 }
 
+namespace detail {
+// A reader or writer just made on `topic`: unchanged when it is one, else a dds::error that names
+// the topic (and, refused by DDS-Security, the rights that refused it).
+inline dds_entity_t checked_on_topic(dds_entity_t e, const char* call, dds_entity_t topic)
+{
+    if (e < 0) {
+        char name[128] = "?";
+        dds_get_name(topic, name, sizeof name);
+        throw error(call, e,
+            std::string("topic ") + name
+                + (e == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+                        ? ", not in the rights of the DDS-Security role this process joined as"
+                        : ""));
+    }
+    return e;
+}
+} // namespace detail
+
 template <class T> class topic : public entity {
 public:
     // `name` defaults to the harbour topic name; tests may pass a unique one. Throws dds::error.
@@ -77,7 +95,10 @@ public:
 template <class T> class writer : public entity {
 public:
     writer(const participant& pp, const topic<T>& t, const qos_profile& q)
-        : entity(dds_create_writer(pp.handle(), t.handle(), q.get(), nullptr), "dds_create_writer")
+        : entity(
+            detail::checked_on_topic(dds_create_writer(pp.handle(), t.handle(), q.get(), nullptr),
+                "dds_create_writer", t.handle()),
+            "dds_create_writer")
     {
     }
 
@@ -129,7 +150,10 @@ public:
 template <class T> class reader : public entity {
 public:
     reader(const participant& pp, const topic<T>& t, const qos_profile& q)
-        : entity(dds_create_reader(pp.handle(), t.handle(), q.get(), nullptr), "dds_create_reader")
+        : entity(
+            detail::checked_on_topic(dds_create_reader(pp.handle(), t.handle(), q.get(), nullptr),
+                "dds_create_reader", t.handle()),
+            "dds_create_reader")
     {
     }
     reader(reader&&) noexcept = default;

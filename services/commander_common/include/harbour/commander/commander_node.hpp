@@ -29,6 +29,8 @@ enum class command_source { pilot, ann, manual };
 
 struct commander_options {
     dds_domainid_t domain = 0;
+    // The participant's Cyclone configuration; empty: CYCLONEDDS_URI (node::dds_config).
+    std::string dds_config;
     std::string vessel; // answer only this vessel; empty: every vessel
     std::string name = "pilot"; // origin of its RunEvents; runs whose RunControl names another
                                 // commander are left alone

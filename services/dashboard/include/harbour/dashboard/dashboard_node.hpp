@@ -23,6 +23,8 @@ namespace harbour::dashboard {
 
 struct dashboard_options {
     int domain = 0; // DDS domain id
+    // The participant's Cyclone configuration; empty: CYCLONEDDS_URI (node::dds_config).
+    std::string dds_config;
     std::string name = "dashboard"; // Presence name and RunControl.commander of its runs
     std::vector<std::string> vessels{"boat1"}; // announced to pages before any state is seen
     dynamics::ship_params ship{}; // limits that manual commands are checked against

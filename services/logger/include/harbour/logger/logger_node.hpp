@@ -23,6 +23,8 @@ namespace harbour::logger {
 
 struct logger_options {
     dds_domainid_t domain = 0;
+    // The participant's Cyclone configuration; empty: CYCLONEDDS_URI (node::dds_config).
+    std::string dds_config;
     std::string vessel; // record only this vessel id; empty: every vessel
     std::string db_path; // the log database (created when missing)
     logstore::writer_options batching{};

@@ -31,6 +31,8 @@ namespace harbour::nav_node {
 
 struct nav_options {
     dds_domainid_t domain = 0;
+    // The participant's Cyclone configuration; empty: CYCLONEDDS_URI (node::dds_config).
+    std::string dds_config;
     std::string vessel = "boat1"; // the boat this feed describes
     std::string name = "nav"; // Presence name
     std::vector<nav_io::source_url> nmea; // line sources (--nmea)

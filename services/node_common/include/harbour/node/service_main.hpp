@@ -12,6 +12,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace harbour::node {
 
@@ -20,7 +21,17 @@ struct common_flags {
     std::string vessel; // only this vessel id; empty: every vessel
     std::string config; // ship file (TOML); empty: the built-in paper boat
     std::string log_level; // trace, debug, info, warn, error, critical, off
+    std::string security_dir; // --security DIR (harbour security init); empty: no DDS-Security
+    std::string security_role; // --security-role ROLE; empty: the process's own role
 };
+
+// The Cyclone configuration a service's participant uses: "" (CYCLONEDDS_URI as it is) without
+// --security; with it, CYCLONEDDS_URI (or the shipped loopback file when unset) followed by the
+// DDS-Security fragment of --security-role, else `own_role`. Throws common::input_error (missing
+// files, expired permissions, unknown role).
+std::string dds_config(const common_flags& flags, std::string_view own_role);
+// The same for a process that is no service (the CLI's client, the trainer).
+std::string dds_config(const std::string& security_dir, std::string_view role);
 
 // Adds --domain, --vessel, --config, --log-level and --help.
 void add_common_flags(cxxopts::Options& options);

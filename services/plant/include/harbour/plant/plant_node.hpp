@@ -36,6 +36,8 @@ struct receiver_options {
 
 struct plant_options {
     dds_domainid_t domain = 0;
+    // The participant's Cyclone configuration; empty: CYCLONEDDS_URI (node::dds_config).
+    std::string dds_config;
     std::string vessel; // serve only this vessel id; empty: every vessel
     dynamics::ship_params ship; // the boat of every vessel without a ship of its own
     std::map<std::string, dynamics::ship_params> ships; // vessel id → its own boat

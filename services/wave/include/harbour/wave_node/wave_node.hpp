@@ -22,6 +22,8 @@ namespace harbour::wave_node {
 
 struct wave_options {
     dds_domainid_t domain = 0;
+    // The participant's Cyclone configuration; empty: CYCLONEDDS_URI (node::dds_config).
+    std::string dds_config;
     std::string vessel; // serve only this vessel id; empty: every vessel
     waves::hull_box hull; // the boat's box and inertia (from its ship file)
     std::string name = "wave"; // origin of the provider's RunEvents

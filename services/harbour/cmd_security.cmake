@@ -1,0 +1,1 @@
+list(APPEND HARBOUR_CLI_DEPS harbour::security)
