@@ -13,7 +13,7 @@ packages=(
   libgeographiclib-dev libgps-dev gpsd gpsd-clients
   clang libclang-rt-14-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy iproute2
+  python3 python3-matplotlib python3-numpy iproute2 openssl
   chromium nodejs
 )
 # Benchmark-only: scikit-learn, the reference bench/ann/compare_sklearn.sh measures `harbour train`

@@ -20,7 +20,10 @@
 # Settings (environment or .env beside this file): HARBOUR_IMAGE (localhost/harbour:latest),
 # HARBOUR_DOMAIN (42), HARBOUR_DDS (cyclonedds-loopback.xml: a file of deploy/dds),
 # HARBOUR_CONDITIONS (calm), HARBOUR_HEADINGS (the scenario's), HARBOUR_MODEL (calm.json in the
-# models volume), HARBOUR_NMEA, HARBOUR_HTTP (127.0.0.1:8080).
+# models volume), HARBOUR_NMEA, HARBOUR_HTTP (127.0.0.1:8080). DDS-Security: HARBOUR_SECURITY_DIR
+# (the host directory `harbour security init` made, readable by uid 10001) and
+# HARBOUR_SECURITY=/etc/harbour/security (where it is mounted): every service then joins as its
+# role, the one-shot jobs as operator.
 version: "3.9"
 
 x-harbour: &harbour
@@ -28,8 +31,10 @@ x-harbour: &harbour
   network_mode: host
   environment:
     CYCLONEDDS_URI: file:///etc/harbour/dds/${HARBOUR_DDS:-cyclonedds-loopback.xml}
+    HARBOUR_SECURITY: ${HARBOUR_SECURITY:-}
   volumes:
     - ../dds:/etc/harbour/dds:ro
+    - ${HARBOUR_SECURITY_DIR:-../dds}:/etc/harbour/security:ro
     - harbour-log:/data
     - harbour-models:/models
 
@@ -85,6 +90,7 @@ services:
     profiles: [sim]
     environment:
       CYCLONEDDS_URI: file:///etc/harbour/dds/${HARBOUR_DDS:-cyclonedds-loopback.xml}
+      HARBOUR_SECURITY: ${HARBOUR_SECURITY:-}
       HARBOUR_CONDITIONS: ${HARBOUR_CONDITIONS:-calm}
       HARBOUR_HEADINGS: ${HARBOUR_HEADINGS:-}
     # The shell (not compose) expands $$…: --headings only when HARBOUR_HEADINGS is set.
@@ -147,6 +153,7 @@ services:
     profiles: [gnss, hil]
     environment:
       CYCLONEDDS_URI: file:///etc/harbour/dds/${HARBOUR_DDS:-cyclonedds-loopback.xml}
+      HARBOUR_SECURITY: ${HARBOUR_SECURITY:-}
       HARBOUR_MODEL: ${HARBOUR_MODEL:-calm.json}
     entrypoint: [sh, -c]
     command:
@@ -204,6 +211,7 @@ services:
     profiles: [train]
     environment:
       CYCLONEDDS_URI: file:///etc/harbour/dds/${HARBOUR_DDS:-cyclonedds-loopback.xml}
+      HARBOUR_SECURITY: ${HARBOUR_SECURITY:-}
       HARBOUR_MODEL: ${HARBOUR_MODEL:-calm.json}
       HARBOUR_TRAIN_FLAGS: ${HARBOUR_TRAIN_FLAGS:-}
     entrypoint: [sh, -c]

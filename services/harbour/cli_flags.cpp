@@ -6,6 +6,7 @@
 #include "harbour/security/security.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -93,16 +94,21 @@ void add_security_flag(cxxopts::Options& opts)
 {
     opts.add_options("security")("security",
         "DIR: every process joins with DDS-Security as its role, from the directory `harbour "
-        "security init` made (docs/security.md)",
+        "security init` made (docs/security.md); default $HARBOUR_SECURITY",
         cxxopts::value<std::string>());
 }
 
 std::string read_security_flag(const cxxopts::ParseResult& r)
 {
-    if (!r.count("security")) {
+    std::string given;
+    if (r.count("security")) {
+        given = single_flag(r, "security");
+    } else if (const char* env = std::getenv("HARBOUR_SECURITY"); env != nullptr && *env != '\0') {
+        given = env; // a deployment's setting, as the services read it
+    } else {
         return {};
     }
-    const std::string dir = std::filesystem::absolute(single_flag(r, "security")).string();
+    const std::string dir = std::filesystem::absolute(given).string();
     security::cyclone_fragment(dir, "operator"); // throws naming what is wrong
     return dir;
 }

@@ -60,9 +60,8 @@ int run_status(int argc, char** argv)
         cxxopts::value<std::string>())("timeout",
         "how long to listen (s): without --expect the list is printed after it; with --expect "
         "the check fails after it",
-        cxxopts::value<std::string>()->default_value("3"))("security",
-        "DIR: join with DDS-Security as the operator role (harbour security init)",
-        cxxopts::value<std::string>())("h,help", "this help");
+        cxxopts::value<std::string>()->default_value("3"))("h,help", "this help");
+    harbour::cli::add_security_flag(opts);
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Its participant uses $CYCLONEDDS_URI, else the shipped loopback configuration. Exit "
         "status: 0 (every expected process "
@@ -100,9 +99,8 @@ int run_status(int argc, char** argv)
                                                    : "file://"
             + harbour::config::find_share_file(
                 "dds/cyclonedds-loopback.xml", harbour::cli::executable_dir());
-    if (args.count("security")) {
-        co.dds_config = harbour::security::participant_config(
-            co.dds_config, harbour::cli::single_flag(args, "security"), "operator");
+    if (const auto dir = harbour::cli::read_security_flag(args); !dir.empty()) {
+        co.dds_config = harbour::security::participant_config(co.dds_config, dir, "operator");
     }
     harbour::client::client_node client(co);
     client.start();

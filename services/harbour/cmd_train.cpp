@@ -250,12 +250,20 @@ train_config parse_options(int argc, char** argv)
     }
     c.quiet = args.count("quiet") > 0;
     c.publish = args.count("publish") > 0;
-    if (args.count("security")) {
-        if (!c.publish) {
-            throw input_error("--security is only used with --publish");
+    if (args.count("security") && !c.publish) {
+        throw input_error("--security is only used with --publish");
+    }
+    if (c.publish) {
+        std::string dir = args.count("security") ? harbour::cli::single_flag(args, "security") : "";
+        // A deployment (compose) sets it once for every process.
+        if (const char* env = std::getenv("HARBOUR_SECURITY");
+            dir.empty() && env != nullptr && *env != '\0') {
+            dir = env;
         }
-        c.security_dir = std::filesystem::absolute(harbour::cli::single_flag(args, "security"));
-        harbour::security::cyclone_fragment(c.security_dir, "trainer");
+        if (!dir.empty()) {
+            c.security_dir = std::filesystem::absolute(dir);
+            harbour::security::cyclone_fragment(c.security_dir, "trainer");
+        }
     }
     if (c.publish) {
         if (!args.count("domain")) {

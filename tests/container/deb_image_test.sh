@@ -31,7 +31,7 @@ ensure_image "$build"
 
 check "cpack makes harbour_${version}_amd64.deb" 1 "$(du -h "$deb" | cut -f1)"
 depends=$(dpkg-deb -f "$deb" Depends)
-check "its Depends come from dpkg-shlibdeps and the programs' needs" "$([[ $depends == *libddsc0debian* && $depends == *python3-matplotlib* ]] && echo 1 || echo 0)" "$depends"
+check "its Depends come from dpkg-shlibdeps and the programs' needs" "$([[ $depends == *libddsc0debian* && $depends == *python3-matplotlib* && $depends == *openssl* ]] && echo 1 || echo 0)" "$depends"
 check "apt-get install ./harbour_${version}_amd64.deb on a bare Debian 12 (debootstrap minbase)" 1 "$image"
 
 in_image() { podman run --rm --name "$name" --network host "$image" "$@"; }

@@ -30,7 +30,7 @@ void add_common_flags(cxxopts::Options& options)
         "version", "print the version and exit");
     options.add_options("security")("security",
         "DIR: join with DDS-Security as this process's role, from the directory `harbour "
-        "security init` made (docs/security.md)",
+        "security init` made (docs/security.md); default $HARBOUR_SECURITY",
         cxxopts::value<std::string>()->default_value(""))("security-role",
         "ROLE: with --security, join as another role (plant, nav, wave, controller, pilot, "
         "logger, dashboard, trainer, operator)",
@@ -49,6 +49,11 @@ common_flags read_common_flags(const cxxopts::ParseResult& result)
     f.config = result["config"].as<std::string>();
     f.log_level = result["log-level"].as<std::string>();
     f.security_dir = result["security"].as<std::string>();
+    // A deployment (compose) sets it once for every service instead of a flag per command.
+    if (const char* env = std::getenv("HARBOUR_SECURITY");
+        f.security_dir.empty() && env != nullptr && *env != '\0') {
+        f.security_dir = env;
+    }
     f.security_role = result["security-role"].as<std::string>();
     if (!f.security_role.empty() && f.security_dir.empty()) {
         throw common::input_error("--security-role: only with --security DIR");

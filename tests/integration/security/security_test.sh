@@ -36,7 +36,7 @@ trap cleanup EXIT
 bg() { # LOG PROGRAM ARGS...: in the background, $! the program itself
   local log=$1
   shift
-  ("$@" >"$log" 2>&1) &
+  (exec "$@" >"$log" 2>&1) &
   pids+=($!)
 }
 mkdir -p "$work"
@@ -111,6 +111,12 @@ check "an unsecured participant sees nothing" \
   "$(grep -q "^domain $domain: 0 processes" plain-status.txt && echo 1 || echo 0)" "$(head -1 plain-status.txt)"
 runs_before=$(sqlite3 deployment.db "select count(*) from runs")
 check "no rogue started or ended a run" "$([[ $runs_before == 1 ]] && echo 1 || echo 0)" "$runs_before runs"
+
+# A deployment sets HARBOUR_SECURITY once instead of a flag per process (compose does).
+bg env-plant.log env HARBOUR_SECURITY="$work/sec" "$bin/harbour-plant" --domain 64 --name env-plant
+"$h" status --security sec --domain 64 --expect env-plant --timeout 10 >env-status.txt 2>&1
+check "a service takes the directory from HARBOUR_SECURITY" "$([[ $? == 0 ]] && echo 1 || echo 0)" \
+  "$(grep env-plant env-status.txt | head -1)"
 
 # Expired permissions: refused before the process joins, naming the renewal.
 cp -r sec expired
