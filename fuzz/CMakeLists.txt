@@ -19,3 +19,16 @@ add_custom_target(nmea_reader_fuzz_corpus
           -P ${CMAKE_CURRENT_SOURCE_DIR}/seed_corpus.cmake
   COMMENT "Seed corpus for nmea_reader_fuzz from the receiver logs")
 add_dependencies(nmea_reader_fuzz nmea_reader_fuzz_corpus)
+
+# Every file parser behind one selector byte (files_fuzz.cpp); seeds: the shipped deploy/ files.
+add_executable(files_fuzz files_fuzz.cpp)
+target_link_libraries(files_fuzz PRIVATE harbour::config harbour::scenario harbour::launch
+  harbour::nav harbour::ann harbour::waves harbour::common)
+target_link_options(files_fuzz PRIVATE -fsanitize=fuzzer)
+harbour_set_warnings(files_fuzz)
+set(files_seed_dir ${CMAKE_CURRENT_BINARY_DIR}/corpus/files_seed)
+add_custom_target(files_fuzz_corpus
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/deploy -DOUT=${files_seed_dir}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/files_corpus.cmake
+  COMMENT "Seed corpus for files_fuzz from the shipped files")
+add_dependencies(files_fuzz files_fuzz_corpus)

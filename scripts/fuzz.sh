@@ -20,7 +20,7 @@ if [[ -z $cc || -z $cxx ]]; then
   exit 2
 fi
 
-targets=(nmea_reader_fuzz)
+targets=(nmea_reader_fuzz files_fuzz)
 if [[ ! -f $build/CMakeCache.txt ]]; then
   CC=$cc CXX=$cxx cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHARBOUR_BUILD_FUZZ=ON -DHARBOUR_BUILD_TESTS=OFF -DHARBOUR_BUILD_BENCH=OFF >/dev/null
@@ -37,7 +37,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work" "$findings"
   echo "scripts/fuzz.sh: $t for ${per_target} s"
   # New inputs go to the work corpus; the seeds are read only.
-  if ! "$build/bin/$t" -max_total_time="$per_target" -max_len=4096 -timeout=10 \
+  if ! "$build/bin/$t" -max_total_time="$per_target" -max_len=16384 -timeout=10 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
       "$work" "$build/fuzz/corpus/${t%_fuzz}_seed" 2>"$build/fuzz/$t.log"; then
     echo "scripts/fuzz.sh: $t found a problem; see $build/fuzz/$t.log and $findings/" >&2
