@@ -136,6 +136,13 @@ qos_profile latched()
     return q;
 }
 
+qos_profile latched_record()
+{
+    qos_profile q;
+    q.reliable().keep_all().transient_local(1);
+    return q;
+}
+
 qos_profile events()
 {
     qos_profile q;

@@ -16,22 +16,8 @@ set -u
 bin=$1
 work=$2/security-$$
 domain=63
-passed=0
-failed=0
-check() { # NAME OK(1|0) DETAIL
-  if [[ $2 == 1 ]]; then passed=$((passed + 1)); echo "PASS $1${3:+: $3}"; else
-    failed=$((failed + 1)); echo "FAIL $1${3:+: $3}"; fi
-}
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$p" 2>/dev/null
-    wait "$p" 2>/dev/null
-  done
-}
+source "$(dirname "$0")/../common/script_checks.sh"
+cleanup() { stop_processes; }
 trap cleanup EXIT
 bg() { # LOG PROGRAM ARGS...: in the background, $! the program itself
   local log=$1

@@ -23,26 +23,14 @@ domain=57
 boat_addr=169.254.77.1
 shore_addr=169.254.77.2
 
-passed=0
-failed=0
-check() { # NAME OK(1|0) DETAIL
-  if [[ $2 == 1 ]]; then passed=$((passed + 1)); echo "PASS $1${3:+: $3}"; else
-    failed=$((failed + 1)); echo "FAIL $1${3:+: $3}"; fi
-}
+source "$(dirname "$0")/../common/script_checks.sh"
 
 boat_ns=hb-boat-$$
 shore_ns=hb-shore-$$
 boat_if=hbb$$
 shore_if=hbs$$
-pids=()
 cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$p" 2>/dev/null
-    wait "$p" 2>/dev/null
-  done
+  stop_processes
   ip netns del "$boat_ns" 2>/dev/null
   ip netns del "$shore_ns" 2>/dev/null
 }

@@ -64,6 +64,14 @@ qos_profile state_stream();
 qos_profile state_stream_nonblocking();
 // RunControl, DockingGoal, ModelUpdate: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance.
 qos_profile latched();
+// latched() with KEEP_ALL history, for the run client's writers and the logger's readers of
+// RunControl and DockingGoal. On the reader, run 2's START cannot replace run 1's in the cache
+// while the logger is busy; on the writer, a START stays until every reliable reader has
+// acknowledged it, so a datagram lost while the logger catches up (after a stall) is sent again
+// instead of being replaced by the next run's. Late joiners still get each vessel's latest only
+// (durability depth 1). Matches latched() on the other side: history is not a requested/offered
+// policy.
+qos_profile latched_record();
 // RunEvent: RELIABLE, KEEP_ALL, TRANSIENT_LOCAL with event_history_depth per vessel.
 qos_profile events();
 // events() for a writer used on the receive thread (see state_stream_nonblocking()).
