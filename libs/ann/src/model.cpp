@@ -307,7 +307,8 @@ model parse_model(std::string_view text, const std::string& origin)
     json j;
     try {
         j = json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // parse_error for broken syntax, out_of_range for a number JSON cannot hold (1e400).
         throw common::input_error(
             origin + ": not a valid model file (truncated or corrupt JSON: " + e.what() + ")");
     }

@@ -111,6 +111,8 @@ args = ["-c", "trap 'echo beta stopping; exit 0' TERM; echo ready; while :; do s
     auto p = up(file);
     ASSERT_TRUE(wait_output("[alpha] hello from alpha", 10s)) << output();
     ASSERT_TRUE(wait_output("[beta] ready", 10s)) << output();
+    // up's own line can come after the child's first one (two pipes, no common order).
+    ASSERT_TRUE(wait_output("[up] started beta", 10s)) << output();
     const auto pids = child_pids();
     ASSERT_EQ(pids.size(), 2u) << output();
     p->signal(SIGINT);

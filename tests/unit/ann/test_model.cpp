@@ -167,6 +167,13 @@ TEST(ann_model_file, corrupt_files_are_refused_with_the_reason)
         HasSubstr("truncated or corrupt"));
     EXPECT_THAT(error_of("[1, 2, 3]"), HasSubstr("not a JSON object"));
     EXPECT_THROW(ann::load_model("/nonexistent/dir/model.json"), input_error);
+    // Found by files_fuzz: a number JSON cannot hold threw nlohmann's out_of_range, not an
+    // input_error (a programs' exit 1 instead of the one-line exit 2).
+    std::string huge = good.dump();
+    const auto at = huge.find("\"version\":1");
+    ASSERT_NE(at, std::string::npos);
+    huge.replace(at, 11, "\"version\":0.476e1420180946369");
+    EXPECT_THAT(error_of(huge), HasSubstr("truncated or corrupt"));
 }
 
 TEST(ann_model_file, non_finite_input_is_a_domain_error_naming_the_feature)
