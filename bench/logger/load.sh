@@ -25,7 +25,7 @@ command -v sqlite3 >/dev/null || { echo "load.sh: sqlite3 missing" >&2; exit 2; 
 export CYCLONEDDS_URI=file://$root/deploy/dds/cyclonedds-loopback.xml
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-ms() { date +%s%N | awk '{printf "%d", $1 / 1000000}'; }
+ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
 echo "load.sh: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); $runs random starts over $vessels vessels"
 out=$("$h" campaign --conditions calm --starts "random:$runs:11" --vessels "$vessels" \
@@ -44,7 +44,7 @@ echo "logger: $samples samples ($states states, $commands commands) in $wall s o
 
 # SQLite alone, the same rows into the same schema.
 sqlite3 "$tmp/log.db" ".schema states" ".schema commands" >"$tmp/schema.sql"
-sqlite3 "$tmp/raw.db" "pragma journal_mode=wal; pragma synchronous=normal;" <"$tmp/schema.sql" >/dev/null
+sqlite3 "$tmp/raw.db" <"$tmp/schema.sql"
 {
   echo "pragma journal_mode=wal; pragma synchronous=normal;"
   batches=$(( (states + 999) / 1000 ))
