@@ -14,7 +14,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
       build-essential cmake ninja-build pkg-config git ca-certificates dpkg-dev file \
-      cyclonedds-dev libeigen3-dev libspdlog-dev libfmt-dev libcxxopts-dev libsqlite3-dev \
+      cyclonedds-dev cyclonedds-tools libeigen3-dev libspdlog-dev libfmt-dev libcxxopts-dev libsqlite3-dev \
       libtomlplusplus-dev nlohmann-json3-dev libgeographiclib-dev libgps-dev libboost-dev \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
