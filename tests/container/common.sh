@@ -52,7 +52,7 @@ ensure_image() {
   if ! podman image exists "$image"; then
     mkdir -p "$work/ctx"
     cp "$deb" "$work/ctx/"
-    podman build --network host --format docker -q -f "$root/docker/Dockerfile.runtime" --build-arg "BASE=$base" \
+    podman build --network host -q -f "$root/docker/Dockerfile.runtime" --build-arg "BASE=$base" \
       -t "$image" "$work/ctx" >"$work/build.log" 2>&1 \
       || { tail -20 "$work/build.log"; check "the runtime image builds from the package" 0; exit 1; }
   fi
