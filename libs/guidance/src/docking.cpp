@@ -29,14 +29,22 @@ docking_error error_to(const dynamics::state& s, const docking_goal& g)
     return docking_error{s.x - g.x_m, s.y - g.y_m, wrap_pi(s.psi - g.psi_rad)};
 }
 
+docking_bounds bounds_of(const docking_goal& g)
+{
+    // `> 0` rather than `!= 0`: a negative or NaN absolute tolerance (refused by the commanders'
+    // goal check) never widens the box.
+    return docking_bounds{g.tolerance_x_m > 0.0 ? g.tolerance_x_m : g.tolerance * std::abs(g.x_m),
+        g.tolerance_y_m > 0.0 ? g.tolerance_y_m : g.tolerance * std::abs(g.y_m),
+        g.tolerance_psi_rad > 0.0 ? g.tolerance_psi_rad : g.tolerance * std::abs(g.psi_rad)};
+}
+
 bool is_docked(const dynamics::state& s, const docking_goal& g)
 {
     const docking_error e = error_to(s, g);
+    const docking_bounds b = bounds_of(g);
     // Inclusive bounds: a boat exactly on the boundary is docked. A NaN error compares false,
     // so a non-finite state never docks.
-    return std::abs(e.x_m) <= g.tolerance * std::abs(g.x_m)
-        && std::abs(e.y_m) <= g.tolerance * std::abs(g.y_m)
-        && std::abs(e.psi_rad) <= g.tolerance * std::abs(g.psi_rad);
+    return std::abs(e.x_m) <= b.x_m && std::abs(e.y_m) <= b.y_m && std::abs(e.psi_rad) <= b.psi_rad;
 }
 
 dynamics::command pilot_command(

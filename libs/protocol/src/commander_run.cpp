@@ -31,7 +31,9 @@ private:
 bool finite_goal(const guidance::docking_goal& g)
 {
     return std::isfinite(g.x_m) && std::isfinite(g.y_m) && std::isfinite(g.psi_rad)
-        && std::isfinite(g.tolerance) && g.tolerance >= 0.0;
+        && std::isfinite(g.tolerance) && g.tolerance >= 0.0 && std::isfinite(g.tolerance_x_m)
+        && g.tolerance_x_m >= 0.0 && std::isfinite(g.tolerance_y_m) && g.tolerance_y_m >= 0.0
+        && std::isfinite(g.tolerance_psi_rad) && g.tolerance_psi_rad >= 0.0;
 }
 
 } // namespace

@@ -201,7 +201,8 @@ void to_wire(const protocol::run_control& d, harbour_msg_RunControl& m)
 protocol::goal_sample to_domain(const harbour_msg_DockingGoal& m)
 {
     return protocol::goal_sample{std::string(dds::get_string(m.vessel_id)), m.run_id,
-        guidance::docking_goal{m.x, m.y, m.psi, m.tolerance}};
+        guidance::docking_goal{
+            m.x, m.y, m.psi, m.tolerance, m.tolerance_x, m.tolerance_y, m.tolerance_psi}};
 }
 
 void to_wire(const protocol::goal_sample& d, harbour_msg_DockingGoal& m)
@@ -213,6 +214,9 @@ void to_wire(const protocol::goal_sample& d, harbour_msg_DockingGoal& m)
     m.y = d.goal.y_m;
     m.psi = d.goal.psi_rad;
     m.tolerance = d.goal.tolerance;
+    m.tolerance_x = d.goal.tolerance_x_m;
+    m.tolerance_y = d.goal.tolerance_y_m;
+    m.tolerance_psi = d.goal.tolerance_psi_rad;
 }
 
 protocol::state_sample to_domain(const harbour_msg_ShipState& m)

@@ -63,6 +63,34 @@ TEST(docking, exactly_at_the_tolerance_boundary_is_docked)
     EXPECT_FALSE(g::is_docked(at(80.0, 40.0, std::nextafter(1.25, 2.0)), goal));
 }
 
+TEST(docking, absolute_tolerances_replace_the_fraction_component_by_component)
+{
+    // A berth at 0° heading: 5 % of 0° would allow no heading error at all; the absolute
+    // 0.75° (the paper's box at its own berth) does. x keeps its fraction (5 % of 80 m = 4 m).
+    g::docking_goal goal{80.0, 40.0, 0.0, 0.05};
+    goal.tolerance_y_m = 1.75;
+    goal.tolerance_psi_rad = deg(0.75);
+    const auto b = g::bounds_of(goal);
+    EXPECT_DOUBLE_EQ(b.x_m, 4.0);
+    EXPECT_DOUBLE_EQ(b.y_m, 1.75);
+    EXPECT_DOUBLE_EQ(b.psi_rad, deg(0.75));
+    EXPECT_TRUE(g::is_docked(at(83.9, 41.7, deg(0.7)), goal));
+    EXPECT_TRUE(g::is_docked(at(76.1, 38.3, deg(-0.7)), goal));
+    EXPECT_FALSE(g::is_docked(at(84.1, 40.0, 0.0), goal)); // x: the fraction, 4 m
+    EXPECT_FALSE(g::is_docked(at(80.0, 41.8, 0.0), goal)); // y: 1.75 m, not 2 m
+    EXPECT_FALSE(g::is_docked(at(80.0, 40.0, deg(0.8)), goal));
+    // Without them, the same berth can never be docked in heading except exactly.
+    const g::docking_goal fraction_only{80.0, 40.0, 0.0, 0.05};
+    EXPECT_FALSE(g::is_docked(at(80.0, 40.0, deg(0.01)), fraction_only));
+    EXPECT_DOUBLE_EQ(g::bounds_of(fraction_only).psi_rad, 0.0);
+    // A negative or NaN absolute tolerance never widens the box: the fraction stays.
+    g::docking_goal odd{80.0, 40.0, 1.0, 0.25};
+    odd.tolerance_x_m = -100.0;
+    odd.tolerance_y_m = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_DOUBLE_EQ(g::bounds_of(odd).x_m, 20.0);
+    EXPECT_DOUBLE_EQ(g::bounds_of(odd).y_m, 10.0);
+}
+
 TEST(docking, heading_error_is_wrapped)
 {
     // Berth heading 179°: a boat at −179° is 2° off, not 358°.

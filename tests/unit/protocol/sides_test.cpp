@@ -133,6 +133,27 @@ TEST_F(commander_fixture, policy_failure_and_bad_inputs_fault_with_rpm_0)
     EXPECT_NE(events()[1].reason.find("non-finite ShipState"), std::string::npos);
 }
 
+TEST_F(commander_fixture, absolute_tolerances_of_the_goal_decide_docking_and_negative_ones_fault)
+{
+    // A berth at 0° heading: 5 % of 0° allows no heading error, the goal's 0.75° does.
+    harbour::guidance::docking_goal g{60.0, 20.0, 0.0, 0.05};
+    g.tolerance_x_m = 3.75;
+    g.tolerance_y_m = 1.75;
+    g.tolerance_psi_rad = 0.75 * deg;
+    side.on_goal(hp::goal_sample{"boat1", 1, g}, out);
+    feed({state_at(1, 0, 60.0 - 3.8, 20.0, 0.0)}); // 3.8 m short: steered on
+    EXPECT_TRUE(events().empty());
+    feed({state_at(1, 1, 60.0 - 3.7, 20.0 + 1.7, 0.7 * deg)});
+    ASSERT_EQ(events().size(), 1u);
+    EXPECT_EQ(events()[0].kind, hp::event_kind::docked);
+    g.tolerance_y_m = -1.0;
+    side.on_goal(hp::goal_sample{"boat1", 2, g}, out);
+    feed({state_at(2, 0, 60.0, 20.0, 0.0)});
+    ASSERT_EQ(events().size(), 2u);
+    EXPECT_EQ(events()[1].kind, hp::event_kind::fault);
+    EXPECT_NE(events()[1].reason.find("invalid DockingGoal"), std::string::npos);
+}
+
 TEST_F(commander_fixture, no_state_is_answered_rpm_0_with_the_rudder_held_in_any_mode)
 {
     side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);
