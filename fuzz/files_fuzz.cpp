@@ -1,7 +1,8 @@
 // libFuzzer target for every configuration and data file harbour reads (scripts/fuzz.sh): ship,
-// scenario, launch and harbour files (TOML), model files (JSON), wave tables (CSV) and --starts
-// specs. The first byte picks the parser ('s' ship, 'c' scenario, 'l' launch, 'h' harbour, 'm'
-// model, 'w' wave table, 'p' starts; any other byte by its value modulo 7), the rest is the file.
+// scenario, launch and harbour files (TOML), model files (JSON), wave tables (CSV), --starts and
+// --berths specs. The first byte picks the parser ('s' ship, 'c' scenario, 'l' launch, 'h'
+// harbour, 'm' model, 'w' wave table, 'p' starts, 'b' berths; any other byte by its value modulo
+// 8), the rest is the file.
 // A bad file must end in common::input_error (config_error is one) naming the problem, which the
 // programs turn into one line and exit 2; any other exception, a crash or a sanitizer report is
 // a finding.
@@ -11,6 +12,7 @@
 #include "harbour/config/ship_file.hpp"
 #include "harbour/launch/launch_file.hpp"
 #include "harbour/nav/harbour_file.hpp"
+#include "harbour/scenario/berths.hpp"
 #include "harbour/scenario/scenario.hpp"
 #include "harbour/scenario/starts.hpp"
 #include "harbour/waves/table.hpp"
@@ -26,7 +28,7 @@
 
 namespace {
 
-constexpr std::string_view kinds = "sclhmwp";
+constexpr std::string_view kinds = "sclhmwpb";
 
 void parse(char kind, std::string_view text)
 {
@@ -53,8 +55,11 @@ void parse(char kind, std::string_view text)
         (void)harbour::waves::force_table::parse(in, "fuzz.csv");
         break;
     }
-    default:
+    case 'p':
         (void)harbour::scenario::parse_start_spec(text);
+        break;
+    default:
+        (void)harbour::scenario::parse_berth_spec(text);
         break;
     }
 }

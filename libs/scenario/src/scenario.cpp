@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace harbour::scenario {
@@ -74,6 +75,38 @@ start_box read_starts(const config::table_view& t)
         b.psi_rad = {deg.min * rad_per_deg, deg.max * rad_per_deg};
     }
     b.u_mps = read_range(t, "u", b.u_mps, 10.0, "m/s");
+    return b;
+}
+
+// [berths] tolerance_<condition>: [x_m, y_m, psi_deg], each > 0 (a zero would never dock).
+std::optional<absolute_tolerance> read_tolerance(const config::table_view& t, std::string_view key)
+{
+    if (!t.has(key)) {
+        return std::nullopt;
+    }
+    const auto v = t.number_array(key, 3, 3);
+    if (!(v[0] > 0.0 && v[1] > 0.0 && v[2] > 0.0)) {
+        t.fail(key, "expected [x_m, y_m, psi_deg], each > 0");
+    }
+    if (v[2] > 180.0) {
+        t.fail(key, "psi_deg must be at most 180 deg");
+    }
+    return absolute_tolerance{v[0], v[1], v[2] * rad_per_deg};
+}
+
+berth_box read_berths(const config::table_view& t)
+{
+    constexpr double inf = std::numeric_limits<double>::infinity(); // positions: any finite
+    berth_box b; // a missing key keeps the default box's range
+    b.given = true;
+    b.x_m = read_range(t, "x", b.x_m, inf, "m");
+    b.y_m = read_range(t, "y", b.y_m, inf, "m");
+    if (t.has("psi_deg")) {
+        const range deg = read_range(t, "psi_deg", {}, 360.0, "deg");
+        b.psi_rad = {deg.min * rad_per_deg, deg.max * rad_per_deg};
+    }
+    b.tolerance_calm = read_tolerance(t, "tolerance_calm");
+    b.tolerance_waves = read_tolerance(t, "tolerance_waves");
     return b;
 }
 
@@ -190,6 +223,9 @@ scenario read(const config::toml_document& doc, const std::string& base_dir)
     s.goal.x_m = berth_t.number("x_m");
     s.goal.y_m = berth_t.number("y_m");
     s.goal.psi_rad = berth_t.number("psi_deg") * rad_per_deg;
+    if (const auto box = root.optional_table("berths")) {
+        s.berths = read_berths(*box);
+    }
 
     // [start] (one point, a list of headings) and [starts] (a box to draw from) may both be
     // given; either one suffices. Without [start] the heading lists stay empty.

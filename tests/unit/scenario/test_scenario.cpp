@@ -1,8 +1,10 @@
 // Scenario files: the shipped ones load to the paper's settings; bad ones name file, line, key.
 // Random starts: the [starts] box, the --starts spec, and a draw that is reproducible, extends
-// by prefix and stays inside its box.
+// by prefix and stays inside its box. Random berths likewise: the [berths] box with its
+// tolerances, the --berths spec, and their draw.
 
 #include "harbour/common/error.hpp"
+#include "harbour/scenario/berths.hpp"
 #include "harbour/scenario/scenario.hpp"
 #include "harbour/scenario/starts.hpp"
 #include "harbour/waves/models.hpp"
@@ -11,6 +13,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -51,8 +54,8 @@ TEST(scenario, paper_table3_is_thirteen_headings_in_calm_and_head_seas)
 
 TEST(scenario, every_shipped_scenario_loads_and_builds_its_wave_model)
 {
-    for (const char* name :
-        {"paper-table3", "paper-table4", "random-starts", "waves-irregular", "waves-table"}) {
+    for (const char* name : {"paper-table3", "paper-table4", "random-starts", "random-berths",
+             "waves-irregular", "waves-table"}) {
         const auto s = load_scenario(deploy + "/scenarios/" + name + ".toml");
         EXPECT_EQ(s.name, name);
         EXPECT_NO_THROW((void)waves::make_wave_model(s.waves)) << name;
@@ -455,6 +458,219 @@ TEST(scenario_draw_starts, an_inverted_or_non_finite_box_is_refused)
     start_box nan_box;
     nan_box.u_mps = {0.0, std::nan("")};
     EXPECT_THROW((void)draw_starts(nan_box, 1, 1), common::domain_error);
+}
+
+// ---- [berths]: the box of random berths ----
+
+TEST(scenario_berths, absent_table_gives_the_default_box_around_the_paper_berth)
+{
+    const auto s = parse_scenario(minimal, "s.toml");
+    EXPECT_FALSE(s.berths.given);
+    expect_range(s.berths.x_m, 55.0, 95.0, "x");
+    expect_range(s.berths.y_m, 15.0, 55.0, "y");
+    expect_range(s.berths.psi_rad, -15.0 * deg, 45.0 * deg, "psi");
+    EXPECT_FALSE(s.berths.tolerance_calm.has_value());
+    EXPECT_FALSE(s.berths.tolerance_waves.has_value());
+    // Without tolerances of its own a drawn berth gets the scenario berth's box: 5 % and 10 %
+    // of (75 m, 35 m, 15°).
+    const auto calm = s.drawn_berth_tolerance(condition::calm);
+    EXPECT_DOUBLE_EQ(calm.x_m, 3.75);
+    EXPECT_DOUBLE_EQ(calm.y_m, 1.75);
+    EXPECT_NEAR(calm.psi_rad, 0.75 * deg, 1e-15);
+    const auto waves = s.drawn_berth_tolerance(condition::waves);
+    EXPECT_DOUBLE_EQ(waves.x_m, 7.5);
+    EXPECT_DOUBLE_EQ(waves.y_m, 3.5);
+    EXPECT_NEAR(waves.psi_rad, 1.5 * deg, 1e-15);
+}
+
+TEST(scenario_berths, table_is_read_in_the_files_units_and_its_tolerances_win)
+{
+    const auto s = parse_scenario(minimal
+            + "[berths]\nx = [40, 60]\ny = [-5, -5]\npsi_deg = [-90, 0]\n"
+              "tolerance_calm = [2, 1, 0.5]\n",
+        "s.toml");
+    EXPECT_TRUE(s.berths.given);
+    expect_range(s.berths.x_m, 40.0, 60.0, "x");
+    expect_range(s.berths.y_m, -5.0, -5.0, "y");
+    expect_range(s.berths.psi_rad, -90.0 * deg, 0.0, "psi");
+    const auto calm = s.drawn_berth_tolerance(condition::calm);
+    EXPECT_DOUBLE_EQ(calm.x_m, 2.0);
+    EXPECT_DOUBLE_EQ(calm.y_m, 1.0);
+    EXPECT_DOUBLE_EQ(calm.psi_rad, 0.5 * deg);
+    // tolerance_waves not given: derived from [berth] and [tolerance] as before.
+    EXPECT_DOUBLE_EQ(s.drawn_berth_tolerance(condition::waves).x_m, 7.5);
+    // A partial table keeps the default ranges.
+    const auto partial = parse_scenario(minimal + "[berths]\npsi_deg = [10, 20]\n", "s.toml");
+    expect_range(partial.berths.x_m, 55.0, 95.0, "x");
+    expect_range(partial.berths.psi_rad, 10.0 * deg, 20.0 * deg, "psi");
+}
+
+TEST(scenario_berths, bad_box_names_file_line_and_key)
+{
+    const auto bad
+        = [](const std::string& lines) { return error_of(minimal + "[berths]\n" + lines); };
+    EXPECT_EQ(bad("x = [60, 40]\n"),
+        "s.toml:12: berths.x: expected [min, max] with min <= max, got [60, 40]");
+    EXPECT_EQ(bad("psi_deg = [0, 400]\n"),
+        "s.toml:12: berths.psi_deg: must lie within [-360, 360] deg, got [0, 400]");
+    EXPECT_EQ(bad("y = [0, nan]\n"), "s.toml:12: berths.y: element 2: must be a finite number");
+    EXPECT_EQ(bad("tolerance_calm = [1, 1]\n"),
+        "s.toml:12: berths.tolerance_calm: expected 3 numbers, got 2");
+    EXPECT_EQ(bad("tolerance_waves = [1, 0, 1]\n"),
+        "s.toml:12: berths.tolerance_waves: expected [x_m, y_m, psi_deg], each > 0");
+    EXPECT_EQ(bad("tolerance_calm = [1, 1, 200]\n"),
+        "s.toml:12: berths.tolerance_calm: psi_deg must be at most 180 deg");
+    EXPECT_EQ(bad("u = [0, 1]\n"),
+        "s.toml:12: berths.u: unknown key (misspelt, or not part of this file's schema)");
+}
+
+TEST(scenario_berths, shipped_random_berths_scenario_writes_out_the_default_box)
+{
+    const auto s = load_scenario(deploy + "/scenarios/random-berths.toml");
+    EXPECT_TRUE(s.berths.given);
+    EXPECT_TRUE(s.starts.given);
+    const berth_box defaults;
+    expect_range(s.berths.x_m, defaults.x_m.min, defaults.x_m.max, "x");
+    expect_range(s.berths.y_m, defaults.y_m.min, defaults.y_m.max, "y");
+    expect_range(s.berths.psi_rad, defaults.psi_rad.min, defaults.psi_rad.max, "psi");
+    // Written out, the derived tolerances: the paper's box at its berth.
+    ASSERT_TRUE(s.berths.tolerance_calm.has_value());
+    ASSERT_TRUE(s.berths.tolerance_waves.has_value());
+    const auto derived = parse_scenario(minimal, "s.toml");
+    for (const auto c : {condition::calm, condition::waves}) {
+        EXPECT_DOUBLE_EQ(s.drawn_berth_tolerance(c).x_m, derived.drawn_berth_tolerance(c).x_m);
+        EXPECT_DOUBLE_EQ(s.drawn_berth_tolerance(c).y_m, derived.drawn_berth_tolerance(c).y_m);
+        EXPECT_NEAR(
+            s.drawn_berth_tolerance(c).psi_rad, derived.drawn_berth_tolerance(c).psi_rad, 1e-15);
+    }
+}
+
+// ---- --berths random[:SEED] ----
+
+TEST(scenario_berth_spec, optional_seed_and_one_line_errors_naming_the_flag)
+{
+    EXPECT_FALSE(parse_berth_spec("random").seed_given);
+    const auto s = parse_berth_spec(" random:18446744073709551615 ");
+    EXPECT_TRUE(s.seed_given);
+    EXPECT_EQ(s.seed, 18446744073709551615ull);
+    EXPECT_EQ(parse_berth_spec("random:0").seed, 0u);
+    const auto error = [](const std::string& text) {
+        try {
+            (void)parse_berth_spec(text);
+        } catch (const common::input_error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    for (const char* text : {"", "fixed", "random:", "random:1:2", "random:-1", "random:1e3",
+             "random:18446744073709551616", "Random:1"}) {
+        const auto e = error(text);
+        EXPECT_EQ(e.rfind("--berths: ", 0), 0u) << text << " -> " << e;
+        EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    }
+    EXPECT_EQ(error("fixed"),
+        "--berths: expected random[:SEED] (berths from the scenario's [berths] box), got 'fixed'");
+    EXPECT_EQ(error("random:x"),
+        "--berths: SEED must be an integer in [0, 18446744073709551615], got 'x'");
+}
+
+// ---- draw_berths ----
+
+bool same(const berth& a, const berth& b)
+{
+    return a.x_m == b.x_m && a.y_m == b.y_m && a.psi_rad == b.psi_rad;
+}
+
+TEST(scenario_draw_berths, same_seed_same_berths_a_longer_draw_extends_and_another_seed_differs)
+{
+    const berth_box box;
+    const auto a = draw_berths(box, 500, 9);
+    const auto b = draw_berths(box, 500, 9);
+    const auto first = draw_berths(box, 7, 9);
+    ASSERT_EQ(a.size(), 500u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_TRUE(same(a[i], b[i])) << i;
+    }
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        EXPECT_TRUE(same(first[i], a[i])) << i;
+    }
+    const auto other = draw_berths(box, 500, 10);
+    std::size_t equal = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        equal += same(a[i], other[i]) ? 1 : 0;
+    }
+    EXPECT_EQ(equal, 0u);
+    EXPECT_TRUE(draw_berths(box, 0, 9).empty());
+}
+
+TEST(scenario_draw_berths, the_same_bits_on_every_platform)
+{
+    // Seed 1, default box: x, y, psi of berths 0 and 1, from an independent implementation of
+    // the 64-bit Mersenne Twister, the seed mix and the exact arithmetic (which reproduces the
+    // start draw's pinned values above as well).
+    const auto b = draw_berths(berth_box{}, 2, 1);
+    const std::vector<double> got{
+        b[0].x_m, b[0].y_m, b[0].psi_rad, b[1].x_m, b[1].y_m, b[1].psi_rad};
+    const std::vector<double> want{0x1.f0fe9352bbddbp+5, 0x1.6c726f283a126p+4,
+        -0x1.2021ab13af849p-3, 0x1.d62da2d19d15dp+5, 0x1.83f3a1db9a9d0p+5, 0x1.839154b68a13dp-2};
+    EXPECT_EQ(got, want);
+}
+
+TEST(scenario_draw_berths, berths_and_starts_of_one_seed_are_unrelated)
+{
+    // Both boxes on [0, 1] in x: the start draw uses the generator seeded with SEED itself, the
+    // berth draw a mixed seed, so their x components agree nowhere and are uncorrelated.
+    start_box sb;
+    sb.x_m = {0.0, 1.0};
+    berth_box bb;
+    bb.x_m = {0.0, 1.0};
+    const std::size_t n = 10'000;
+    const auto starts = draw_starts(sb, n, 5);
+    const auto berths = draw_berths(bb, n, 5);
+    double sxy = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0;
+    std::size_t equal = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = starts[i].x, y = berths[i].x_m;
+        equal += x == y ? 1 : 0;
+        sx += x;
+        sy += y;
+        sxy += x * y;
+        sxx += x * x;
+        syy += y * y;
+    }
+    const double dn = static_cast<double>(n);
+    const double corr = (sxy / dn - sx / dn * sy / dn)
+        / std::sqrt((sxx / dn - sx * sx / dn / dn) * (syy / dn - sy * sy / dn / dn));
+    EXPECT_EQ(equal, 0u);
+    // The sample correlation of independent draws has a standard deviation 1/sqrt(n) = 0.01.
+    EXPECT_LT(std::abs(corr), 0.04);
+}
+
+TEST(scenario_draw_berths, every_berth_is_inside_its_box_and_bad_boxes_are_refused)
+{
+    berth_box box;
+    box.y_m = {-3.0, -3.0};
+    for (const auto& b : draw_berths(box, 10'000, 4)) {
+        EXPECT_GE(b.x_m, 55.0);
+        EXPECT_LE(b.x_m, 95.0);
+        EXPECT_EQ(b.y_m, -3.0);
+        EXPECT_GE(b.psi_rad, box.psi_rad.min);
+        EXPECT_LE(b.psi_rad, box.psi_rad.max);
+    }
+    berth_box inverted;
+    inverted.psi_rad = {1.0, -1.0};
+    EXPECT_THROW((void)draw_berths(inverted, 1, 1), common::domain_error);
+    berth_box inf_box;
+    inf_box.x_m = {0.0, std::numeric_limits<double>::infinity()};
+    EXPECT_THROW((void)draw_berths(inf_box, 1, 1), common::domain_error);
+}
+
+TEST(scenario_draw_berths, fraction_of_a_berth_is_the_papers_box_at_the_papers_berth)
+{
+    const auto t = fraction_of(berth{-75.0, 35.0, -15.0 * deg}, 0.05);
+    EXPECT_DOUBLE_EQ(t.x_m, 3.75);
+    EXPECT_DOUBLE_EQ(t.y_m, 1.75);
+    EXPECT_NEAR(t.psi_rad, 0.75 * deg, 1e-15);
 }
 
 } // namespace

@@ -1,10 +1,11 @@
 #pragma once
 // A campaign scenario (deploy/scenarios/*.toml, documented in deploy/scenarios/paper-table3.toml
 // and docs/waves.md): which conditions to run, from which start headings (or from which box of
-// random start states, starts.hpp), to which berth with which tolerance per condition, with
-// which run settings and waves.
+// random start states, starts.hpp), to which berth (or to berths drawn from which box,
+// berths.hpp) with which tolerance per condition, with which run settings and waves.
 
 #include "harbour/dynamics/ship.hpp"
+#include "harbour/scenario/berths.hpp"
 #include "harbour/scenario/starts.hpp"
 #include "harbour/waves/hull.hpp"
 #include "harbour/waves/wave_model.hpp"
@@ -21,12 +22,6 @@ enum class condition { calm, waves };
 
 std::string_view name_of(condition c); // "calm", "waves"
 
-struct berth {
-    double x_m = 75.0; // north (m)
-    double y_m = 35.0; // east (m)
-    double psi_rad = 0.2617993877991494; // heading (rad), 15°
-};
-
 struct scenario {
     std::string file; // where it was read from ("" if built in code)
     std::string name; // [scenario] name
@@ -41,6 +36,9 @@ struct scenario {
     // given = false, when the file has none.
     start_box starts{};
     berth goal{};
+    // [berths]: the box random berths are drawn from (draw_berths); the default box, with
+    // given = false, when the file has none.
+    berth_box berths{};
     double tolerance_calm = 0.05; // fraction of each berth component (paper: 5 %)
     double tolerance_waves = 0.10; // (paper: 10 %)
     // Run settings carried in RunControl.
@@ -55,6 +53,13 @@ struct scenario {
     double tolerance(condition c) const
     {
         return c == condition::calm ? tolerance_calm : tolerance_waves;
+    }
+    // The absolute tolerance a drawn berth is judged by (berths.hpp): [berths]
+    // tolerance_<condition> when given, else tolerance(c) of each component of `goal`.
+    absolute_tolerance drawn_berth_tolerance(condition c) const
+    {
+        const auto& given = c == condition::calm ? berths.tolerance_calm : berths.tolerance_waves;
+        return given ? *given : fraction_of(goal, tolerance(c));
     }
     const std::vector<double>& headings(condition c) const
     {
