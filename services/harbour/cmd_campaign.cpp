@@ -9,6 +9,7 @@
 #include "cli_flags.hpp"
 #include "command.hpp"
 #include "cosim_session.hpp"
+#include "evaluation.hpp"
 #include "harbour/common/error.hpp"
 #include "harbour/common/parse.hpp"
 #include "harbour/config/ship_file.hpp"
@@ -70,6 +71,9 @@ struct campaign_options {
     int vessels = 1; // --vessels: runs spread over this many vessels in parallel
     // --starts random:N[:SEED]: N starts drawn from the scenario's box instead of headings.
     std::optional<harbour::scenario::start_spec> starts;
+    // --berths random[:SEED]: run i of each condition goes to berth i drawn from the scenario's
+    // [berths] box (absolute tolerances) instead of its [berth]; the seed, resolved.
+    std::optional<std::uint64_t> berth_seed;
 };
 
 // "-90:90:15" (first:last:step, last included when hit) or "10,-20,35.5" (degrees).
@@ -119,6 +123,7 @@ struct run_row {
     harbour::scenario::condition condition = harbour::scenario::condition::calm;
     double heading_deg = 0;
     harbour::dynamics::state initial{};
+    harbour::guidance::docking_goal goal{};
     std::optional<std::int64_t> steps; // from the log, after the logger flushed
     std::int64_t gaps = 0;
     bool logged = false;
@@ -168,6 +173,11 @@ campaign_options parse_options(int argc, char** argv)
         "random:N[:SEED]: N start states drawn from the scenario's [starts] box (default x, y "
         "in [-10, 10] m, psi in [-90, 90] deg, u = 0) instead of its headings; SEED defaults to "
         "the scenario's seed",
+        cxxopts::value<std::string>())("berths",
+        "random[:SEED]: run i of each condition goes to berth i drawn from the scenario's "
+        "[berths] box (default x in [55, 95] m, y in [15, 55] m, psi in [-15, 45] deg) within "
+        "absolute tolerances (default: the scenario berth's, 3.75 m, 1.75 m, 0.75 deg calm) "
+        "instead of its berth; SEED defaults to the scenario's seed",
         cxxopts::value<std::string>())("h,help", "this help");
     harbour::cli::add_pin_flag(opts);
     harbour::cli::add_security_flag(opts);
@@ -222,6 +232,10 @@ campaign_options parse_options(int argc, char** argv)
                     + std::string(harbour::scenario::name_of(c)) + " runs (or give --headings)");
             }
         }
+    }
+    if (args.count("berths")) {
+        const auto b = harbour::scenario::parse_berth_spec(args["berths"].as<std::string>());
+        o.berth_seed = b.seed_given ? b.seed : std::optional<std::uint64_t>();
     }
     if (!args.count("db") || args["db"].as<std::string>().empty()) {
         throw harbour::common::input_error("--db FILE is required");
@@ -288,6 +302,13 @@ campaign_options parse_options(int argc, char** argv)
         ? static_cast<std::uint64_t>(harbour::common::parse_integer(
             args["seed"].as<std::string>(), "--seed", 0, std::numeric_limits<long long>::max()))
         : o.sc.seed;
+    if (args.count("berths")) {
+        o.berth_seed = o.berth_seed.value_or(o.seed); // as the starts: --seed, else the scenario's
+        // A berth on an axis without tolerances of its own: say so before anything starts.
+        for (const auto c : o.conditions) {
+            (void)harbour::cli::drawn_goal(o.sc, c, harbour::scenario::berth{});
+        }
+    }
     // The wave parameters travel with λ in metres, which needs the ship's length.
     const auto ship = o.config.empty() ? harbour::dynamics::ship_params{}
                                        : harbour::config::load_ship_file(o.config);
@@ -302,11 +323,14 @@ campaign_options parse_options(int argc, char** argv)
     return o;
 }
 
-void print_table(const std::vector<run_row>& rows, bool with_vessel)
+void print_table(const std::vector<run_row>& rows, bool with_vessel, bool with_berth)
 {
     std::printf("\n%6s %-5s %9s  %-8s %9s %9s %9s %10s %7s %5s", "run", "cond", "heading",
         "outcome", "sim_t_s", "err_x_m", "err_y_m", "err_psi_deg", "steps", "gaps");
-    std::printf(with_vessel ? " %-8s %s\n" : "\n", "complete", "vessel");
+    if (with_vessel) {
+        std::printf(" %-8s %-7s", "complete", "vessel");
+    }
+    std::printf(with_berth ? " %8s %8s %9s\n" : "\n", "berth_x", "berth_y", "berth_psi");
     for (const auto& row : rows) {
         const auto& r = row.run;
         const std::string steps = row.steps ? std::to_string(*row.steps) : "-";
@@ -322,18 +346,20 @@ void print_table(const std::vector<run_row>& rows, bool with_vessel)
                 r.err.psi_rad / deg, steps.c_str(), gaps.c_str());
         }
         if (with_vessel) {
-            std::printf(" %-8s %s\n",
+            std::printf(" %-8s %-7s",
                 !row.complete       ? "-"
                     : *row.complete ? "yes"
                                     : "no",
                 r.vessel.c_str());
-        } else {
-            std::printf("\n");
         }
+        if (with_berth) {
+            std::printf(" %8.2f %8.2f %9.2f", row.goal.x_m, row.goal.y_m, row.goal.psi_rad / deg);
+        }
+        std::printf("\n");
     }
 }
 
-void print_progress(const run_row& row, bool random_start)
+void print_progress(const run_row& row, bool random_start, bool random_berth)
 {
     const auto& r = row.run;
     if (r.outcome == "-") {
@@ -350,6 +376,12 @@ void print_progress(const run_row& row, bool random_start)
         char buf[48];
         std::snprintf(buf, sizeof buf, "heading %+7.1f°", row.heading_deg);
         from = buf;
+    }
+    if (random_berth) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " to (%.1f m, %.1f m, %+.1f°)", row.goal.x_m, row.goal.y_m,
+            row.goal.psi_rad / deg);
+        from += buf;
     }
     if (std::isnan(r.t_s)) {
         std::printf("run %u  %-5s %s: %s (%s)\n", r.run_id, cond, from.c_str(), r.outcome.c_str(),
@@ -370,16 +402,19 @@ int run_campaign(int argc, char** argv)
     // A damaged --db is the user's to fix: say so before starting anything.
     std::uint32_t next_run = harbour::cli::next_run_id(o.db);
 
-    // The runs: every condition in order, each with its headings or its random starts.
+    // The runs: every condition in order, each with its headings or its random starts, to the
+    // scenario's berth or to berths drawn one per run.
     std::vector<run_row> rows;
     const auto add = [&](harbour::scenario::condition c, const harbour::dynamics::state& s) {
         run_row row;
         row.condition = c;
         row.initial = s;
         row.heading_deg = s.psi / deg;
+        row.goal = harbour::cli::scenario_goal(o.sc, c);
         rows.push_back(row);
     };
     for (const auto c : o.conditions) {
+        const std::size_t first = rows.size();
         if (o.starts) {
             const std::uint64_t seed = o.starts->seed_given ? o.starts->seed : o.seed;
             for (const auto& s :
@@ -398,6 +433,13 @@ int run_campaign(int argc, char** argv)
                     harbour::dynamics::state{o.sc.x0_m, o.sc.y0_m, h_deg * deg, o.sc.u0_mps, 0, 0});
             }
         }
+        if (o.berth_seed) {
+            const auto berths
+                = harbour::scenario::draw_berths(o.sc.berths, rows.size() - first, *o.berth_seed);
+            for (std::size_t i = first; i < rows.size(); ++i) {
+                rows[i].goal = harbour::cli::drawn_goal(o.sc, c, berths[i - first]);
+            }
+        }
     }
     std::vector<harbour::cli::run_spec> specs;
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -405,11 +447,9 @@ int run_campaign(int argc, char** argv)
         spec.run_id = next_run + static_cast<std::uint32_t>(i);
         spec.condition = rows[i].condition;
         spec.initial = rows[i].initial;
-        // The scenario's berth with the condition's tolerance (paper: 5 % calm, 10 % waves).
-        spec.goal.x_m = o.sc.goal.x_m;
-        spec.goal.y_m = o.sc.goal.y_m;
-        spec.goal.psi_rad = o.sc.goal.psi_rad;
-        spec.goal.tolerance = o.sc.tolerance(rows[i].condition);
+        // The scenario's berth with the condition's tolerance (paper: 5 % calm, 10 % waves), or
+        // the run's drawn berth with the absolute one.
+        spec.goal = rows[i].goal;
         spec.waves = o.sc.waves;
         spec.seed = o.seed;
         spec.dt_s = o.sc.dt_s;
@@ -462,7 +502,7 @@ int run_campaign(int argc, char** argv)
     const auto results
         = session.run_all(specs, [&](std::size_t i, const harbour::cli::run_result& r) {
               rows[i].run = r;
-              print_progress(rows[i], random_start);
+              print_progress(rows[i], random_start, o.berth_seed.has_value());
           });
     for (std::size_t i = 0; i < rows.size(); ++i) {
         rows[i].run = results[i];
@@ -498,7 +538,7 @@ int run_campaign(int argc, char** argv)
         std::fprintf(stderr, "harbour campaign: cannot read the log back: %s\n", e.what());
         log_ok = false;
     }
-    print_table(rows, o.vessels > 1);
+    print_table(rows, o.vessels > 1, o.berth_seed.has_value());
     std::size_t docked = 0;
     for (const auto& row : rows) {
         docked += row.run.outcome == "DOCKED" ? 1 : 0;
