@@ -32,3 +32,24 @@ add_custom_target(files_fuzz_corpus
           -P ${CMAKE_CURRENT_SOURCE_DIR}/files_corpus.cmake
   COMMENT "Seed corpus for files_fuzz from the shipped files")
 add_dependencies(files_fuzz files_fuzz_corpus)
+
+# Every IDL sample a service accepts, decoded from raw CDR bytes by Cyclone's own serdata into the
+# services' handlers (samples_fuzz.cpp). Seeds: real samples of every kind and short runs,
+# serialized by Cyclone and checked to decode back to the same bytes (samples_seeds.cpp).
+add_library(samples_fuzz_codec STATIC samples_codec.cpp)
+target_link_libraries(samples_fuzz_codec PUBLIC harbour::dds)
+harbour_set_warnings(samples_fuzz_codec)
+add_executable(samples_fuzz samples_fuzz.cpp)
+target_link_libraries(samples_fuzz PRIVATE samples_fuzz_codec harbour::node harbour::protocol
+  harbour::controller harbour::scenario harbour::guidance spdlog::spdlog)
+target_link_options(samples_fuzz PRIVATE -fsanitize=fuzzer)
+harbour_set_warnings(samples_fuzz)
+add_executable(samples_fuzz_seeds samples_seeds.cpp)
+target_link_libraries(samples_fuzz_seeds PRIVATE samples_fuzz_codec harbour::node)
+harbour_set_warnings(samples_fuzz_seeds)
+set(samples_seed_dir ${CMAKE_CURRENT_BINARY_DIR}/corpus/samples_seed)
+add_custom_target(samples_fuzz_corpus
+  COMMAND samples_fuzz_seeds ${samples_seed_dir} ${CMAKE_CURRENT_SOURCE_DIR}/seed_model.json
+  DEPENDS samples_fuzz_seeds
+  COMMENT "Seed corpus for samples_fuzz: real samples serialized by Cyclone")
+add_dependencies(samples_fuzz samples_fuzz_corpus)

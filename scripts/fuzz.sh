@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang 14 in their own sanitized tree and runs each for a
-# bounded time, starting from the seed corpus (the real receiver logs, cut into pieces).
+# bounded time, starting from its seed corpus (made at build time: the real receiver logs cut into
+# pieces, the shipped files, real IDL samples serialized by Cyclone; docs/reliability.md).
 #   scripts/fuzz.sh [SECONDS]      (default 20 s in all, shared between the targets)
 # HARBOUR_FUZZ_BUILD_DIR: the tree (default build/fuzz under the repository). Exit status: 0 no
 # finding, 1 a finding (the crashing input is left in the tree's fuzz/findings/), 2 bad usage.
@@ -20,7 +21,7 @@ if [[ -z $cc || -z $cxx ]]; then
   exit 2
 fi
 
-targets=(nmea_reader_fuzz files_fuzz)
+targets=(nmea_reader_fuzz files_fuzz samples_fuzz)
 if [[ ! -f $build/CMakeCache.txt ]]; then
   CC=$cc CXX=$cxx cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DHARBOUR_BUILD_FUZZ=ON -DHARBOUR_BUILD_TESTS=OFF -DHARBOUR_BUILD_BENCH=OFF >/dev/null

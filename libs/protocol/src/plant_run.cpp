@@ -37,14 +37,26 @@ std::string invalid_control(const run_control& rc)
     if (rc.substeps < 1 || rc.substeps > 10000) {
         return fmt::format("substeps = {} must be in [1, 10000]", rc.substeps);
     }
-    if (!(finite_number(rc.time_limit_s) && rc.time_limit_s > 0.0)) {
-        return fmt::format("time_limit_s = {} must be > 0", rc.time_limit_s);
+    // The sim clock counts nanoseconds in 64 bits: a run must end before it runs out.
+    if (!(finite_number(rc.time_limit_s) && rc.time_limit_s > 0.0
+            && rc.time_limit_s <= common::sim_duration::max_seconds)) {
+        return fmt::format("time_limit_s = {} must be in (0, {:g}]", rc.time_limit_s,
+            common::sim_duration::max_seconds);
     }
-    if (!(finite_number(rc.step_timeout_s) && rc.step_timeout_s > 0.0)) {
-        return fmt::format("step_timeout_s = {} must be > 0", rc.step_timeout_s);
+    if (!(finite_number(rc.step_timeout_s) && rc.step_timeout_s > 0.0
+            && rc.step_timeout_s <= max_wall_wait_s)) {
+        return fmt::format(
+            "step_timeout_s = {} must be in (0, {}]", rc.step_timeout_s, max_wall_wait_s);
     }
     if (rc.mode == step_mode::realtime && !(finite_number(rc.warp) && rc.warp > 0.0)) {
         return fmt::format("warp = {} must be > 0 in real time", rc.warp);
+    }
+    // A real-time step lasts dt / warp of wall time. A warp so small that a step outlasts a day
+    // is a mistake, and a tiny enough one gives a period the wall clock's nanoseconds cannot hold.
+    if (rc.mode == step_mode::realtime && !(rc.dt_s / rc.warp <= max_wall_wait_s)) {
+        return fmt::format("warp = {} makes a step last {:g} s of wall time (dt / warp must be "
+                           "at most {} s)",
+            rc.warp, rc.dt_s / rc.warp, max_wall_wait_s);
     }
     return {};
 }
@@ -66,6 +78,16 @@ double plant_vessel::t_of(std::int64_t k) const
 
 // The pose everyone sees: the maneuvering state plus the first-order wave-frequency displacement
 // (body-frame surge/sway rotated to earth by ψ), as a GPS on the boat would see it.
+dynamics::state plant_vessel::published_pose() const
+{
+    dynamics::state p = s_;
+    const double c = std::cos(s_.psi), sn = std::sin(s_.psi);
+    p.x = s_.x + eta_[0] * c - eta_[1] * sn;
+    p.y = s_.y + eta_[0] * sn + eta_[1] * c;
+    p.psi = s_.psi + eta_[2];
+    return p;
+}
+
 state_sample plant_vessel::make_state() const
 {
     state_sample m;
@@ -73,13 +95,7 @@ state_sample plant_vessel::make_state() const
     m.run_id = run_id_;
     m.step = k_;
     m.t_s = t_of(k_);
-    const double c = std::cos(s_.psi), sn = std::sin(s_.psi);
-    m.s.x = s_.x + eta_[0] * c - eta_[1] * sn;
-    m.s.y = s_.y + eta_[0] * sn + eta_[1] * c;
-    m.s.psi = s_.psi + eta_[2];
-    m.s.u = s_.u;
-    m.s.v = s_.v;
-    m.s.r = s_.r;
+    m.s = published_pose();
     m.source = state_source::simulation;
     m.valid = valid_pose | valid_velocity;
     if (ph_ == phase::realtime && settings_.utc_now_ns) {
@@ -305,6 +321,16 @@ bool plant_vessel::integrate(const dynamics::command& c, wall_time now, actions&
     ++k_;
     ++counters_.steps;
     std::copy(std::begin(pending_eta_), std::end(pending_eta_), std::begin(eta_));
+    if (!finite(published_pose())) {
+        // Finite but huge displacements (a wave provider's overflow) superposed on the pose: no
+        // state like that is published; the run ends with the displacement named.
+        const std::string reason = fmt::format("the displacement of WaveForce({}) (surge {} m, "
+                                               "sway {} m, yaw {} rad) makes the pose non-finite",
+            k_ - 1, eta_[0], eta_[1], eta_[2]);
+        eta_[0] = eta_[1] = eta_[2] = 0;
+        end_run(true, event_kind::fault, reason, now, out);
+        return false;
+    }
     return true;
 }
 

@@ -172,8 +172,23 @@ void wave_side::answer(vessel_run& v, const state_sample& s, actions& out)
         if (!std::isfinite(s.t_s)) {
             throw common::domain_error("wave model: non-finite sim time");
         }
+        if (!common::sim_duration::representable(s.t_s)) {
+            throw common::domain_error(
+                fmt::format("wave model: sim time {} s is beyond the sim clock's ±{:g} s", s.t_s,
+                    common::sim_duration::max_seconds));
+        }
         r = v.model->evaluate(
             pose, vel, common::sim_time(common::sim_duration::from_seconds(s.t_s)));
+        // Finite parameters can still overflow (an amplitude of 1e180 m is finite): never send
+        // the plant a force it would reject, which would end the run ABORTED for a silent
+        // provider instead of FAULT for the reason.
+        if (!(std::isfinite(r.mean.x_n) && std::isfinite(r.mean.y_n) && std::isfinite(r.mean.n_nm)
+                && std::isfinite(r.eta.surge_m) && std::isfinite(r.eta.sway_m)
+                && std::isfinite(r.eta.yaw_rad))) {
+            const auto what = fmt::format("X {} N, Y {} N, N {} N·m, eta {} m, {} m, {} rad",
+                r.mean.x_n, r.mean.y_n, r.mean.n_nm, r.eta.surge_m, r.eta.sway_m, r.eta.yaw_rad);
+            throw common::domain_error("wave model: non-finite response (" + what + ")");
+        }
     } catch (const common::domain_error& e) {
         ++counters_.faults;
         v.active = false;

@@ -249,6 +249,104 @@ TEST_F(plant_fixture, commander_fault_ends_after_the_next_state_and_bad_control_
     EXPECT_EQ(counters.controls_rejected, 1u);
 }
 
+// Found by samples_fuzz: a finite but huge step timeout, or a warp so small that a real-time
+// step lasts longer than the wall clock can count, used to go into the plant's deadlines (an
+// out-of-range double to nanoseconds conversion, undefined behaviour).
+TEST_F(plant_fixture, waits_beyond_a_day_of_wall_time_are_an_invalid_control)
+{
+    w.link_all();
+    auto plant = make();
+    auto slow = start_of(1);
+    slow.step_timeout_s = 1e300;
+    plant.on_control(slow, clock.now, out);
+    auto e = terminal();
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind, hp::event_kind::fault);
+    EXPECT_EQ(e->reason, "invalid RunControl: step_timeout_s = 1e+300 must be in (0, 86400]");
+    EXPECT_EQ(plant.current_phase(), hp::plant_vessel::phase::idle);
+    EXPECT_FALSE(plant.next_deadline().has_value());
+
+    out.clear();
+    auto crawl = start_of(2, 0.0, hp::step_mode::realtime);
+    crawl.warp = 1e-300;
+    plant.on_control(crawl, clock.now, out);
+    e = terminal();
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind, hp::event_kind::fault);
+    EXPECT_EQ(e->reason,
+        "invalid RunControl: warp = 1e-300 makes a step last 1e+299 s of wall time (dt / warp "
+        "must be at most 86400 s)");
+    EXPECT_EQ(plant.current_phase(), hp::plant_vessel::phase::idle);
+    EXPECT_EQ(counters.controls_rejected, 2u);
+
+    // Likewise a time limit the sim clock's nanoseconds could not reach (found reading the same
+    // check: such a run would overflow t = k·dt before it ended).
+    out.clear();
+    auto endless = start_of(5);
+    endless.time_limit_s = 1e300;
+    plant.on_control(endless, clock.now, out);
+    e = terminal();
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->reason, "invalid RunControl: time_limit_s = 1e+300 must be in (0, 9.2e+09]");
+    EXPECT_EQ(counters.controls_rejected, 3u);
+
+    // The bounds themselves are runs: a day of step timeout, a step of a day in real time.
+    out.clear();
+    auto day = start_of(3);
+    day.step_timeout_s = hp::max_wall_wait_s;
+    plant.on_control(day, clock.now, out);
+    EXPECT_EQ(plant.current_phase(), hp::plant_vessel::phase::waiting);
+    ASSERT_EQ(states().size(), 1u);
+    day.action = hp::run_action::stop;
+    plant.on_control(day, clock.now, out);
+    EXPECT_EQ(plant.current_phase(), hp::plant_vessel::phase::idle);
+
+    out.clear();
+    auto daily = start_of(4, 0.0, hp::step_mode::realtime);
+    daily.warp = daily.dt_s / hp::max_wall_wait_s;
+    plant.on_control(daily, clock.now, out);
+    EXPECT_EQ(plant.current_phase(), hp::plant_vessel::phase::realtime);
+    const auto next = plant.next_deadline();
+    ASSERT_TRUE(next.has_value());
+    EXPECT_NEAR(hp::to_seconds(*next - clock.now), hp::max_wall_wait_s, 1e-6);
+    EXPECT_EQ(counters.controls_rejected, 3u);
+}
+
+// Found by samples_fuzz's check that no published ShipState is non-finite: a WaveForce with a
+// finite but huge displacement (1.7e308 m each way) was superposed on the next pose, and the
+// plant published x = inf. It ends the run FAULT naming the displacement, and every state and
+// event the plant sends stays finite.
+TEST_F(plant_fixture, a_displacement_that_overflows_the_pose_ends_the_run_fault)
+{
+    w.link_all();
+    auto plant = make();
+    plant.on_control(
+        start_of(1, 17.0, hp::step_mode::lockstep, hp::sea_condition::waves), clock.now, out);
+    const auto s0 = last_state();
+    hp::wave_sample wf;
+    wf.vessel = s0.vessel;
+    wf.run_id = s0.run_id;
+    wf.step = s0.step;
+    wf.t_s = s0.t_s;
+    wf.eta_surge_m = 1.7e308;
+    wf.eta_sway_m = -1.7e308;
+    plant.on_wave(wf, clock.now, out);
+    plant.on_command(command_for(s0, 0.0, 600.0), clock.now, out);
+    EXPECT_EQ(plant.current_phase(), hp::plant_vessel::phase::idle);
+    const auto e = terminal();
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->kind, hp::event_kind::fault);
+    EXPECT_EQ(e->reason,
+        "the displacement of WaveForce(0) (surge 1.7e+308 m, sway -1.7e+308 m, yaw 0 rad) makes "
+        "the pose non-finite");
+    EXPECT_TRUE(hp::finite(e->s));
+    for (const auto& s : states()) {
+        EXPECT_TRUE(hp::finite(s.s)) << "step " << s.step;
+    }
+    EXPECT_EQ(states().size(), 1u) << "no state follows the overflowing step";
+    EXPECT_EQ(counters.runs_fault, 1u);
+}
+
 TEST_F(plant_fixture, non_finite_commands_are_never_integrated)
 {
     w.link_all();

@@ -263,6 +263,57 @@ TEST(wave_side, answers_in_waves_only_removes_its_own_displacement_and_repeats)
     EXPECT_NE(events[0].reason.find("bad wave parameters"), std::string::npos);
 }
 
+// Found by samples_fuzz: a finite sim time beyond what the sim clock holds (±9.2e9 s) went into
+// the nanosecond conversion (undefined behaviour); it is a FAULT like a non-finite one.
+TEST(wave_side, a_sim_time_beyond_the_sim_clock_ends_the_run_fault)
+{
+    hp::wave_side side(hp::wave_settings{});
+    hp::actions out;
+    side.on_control(start_of(1, 0.0, hp::step_mode::lockstep, hp::sea_condition::waves), out);
+    side.on_state(state_at(1, 0), out);
+    ASSERT_EQ(out.all<hp::wave_sample>().size(), 1u);
+    auto far = state_at(1, 1);
+    far.t_s = -2.46e269;
+    side.on_state(far, out);
+    const auto events = out.all<hp::run_event>();
+    ASSERT_EQ(events.size(), 1u);
+    EXPECT_EQ(events[0].kind, hp::event_kind::fault);
+    EXPECT_EQ(events[0].step, 1);
+    EXPECT_EQ(events[0].reason,
+        "wave forces for step 1: wave model: sim time -2.46e+269 s is beyond the sim clock's "
+        "±9.2e+09 s");
+    EXPECT_EQ(side.counters().faults, 1u);
+    // The run is over for the provider: later states get no answer.
+    side.on_state(state_at(1, 2), out);
+    EXPECT_EQ(out.all<hp::wave_sample>().size(), 1u);
+    EXPECT_TRUE(harbour::common::sim_duration::representable(9.1e9));
+    EXPECT_FALSE(harbour::common::sim_duration::representable(9.3e9));
+    EXPECT_FALSE(harbour::common::sim_duration::representable(std::nan("")));
+}
+
+// Found by samples_fuzz: finite wave parameters whose forces overflow (a regular wave 1e180 m
+// high) were answered with infinite forces, which the plant rejects; the run then ended ABORTED
+// for a silent wave provider. It ends FAULT naming the response, and nothing non-finite is sent.
+TEST(wave_side, a_non_finite_response_ends_the_run_fault_and_is_never_sent)
+{
+    hp::wave_side side(hp::wave_settings{});
+    hp::actions out;
+    auto rc = start_of(1, 0.0, hp::step_mode::lockstep, hp::sea_condition::waves);
+    rc.waves.amplitude_m = 4.72e180;
+    side.on_control(rc, out);
+    side.on_state(state_at(1, 0), out);
+    EXPECT_TRUE(out.all<hp::wave_sample>().empty());
+    const auto events = out.all<hp::run_event>();
+    ASSERT_EQ(events.size(), 1u);
+    EXPECT_EQ(events[0].kind, hp::event_kind::fault);
+    EXPECT_EQ(
+        events[0].reason.rfind("wave forces for step 0: wave model: non-finite response (X ", 0),
+        0u)
+        << events[0].reason;
+    EXPECT_EQ(side.counters().faults, 1u);
+    EXPECT_EQ(side.counters().forces_out, 0u);
+}
+
 TEST(freshness_guard, tells_each_change_once)
 {
     sim_clock clock;

@@ -12,7 +12,13 @@ class sim_duration {
 public:
     constexpr sim_duration() = default;
     static constexpr sim_duration from_ns(std::int64_t ns) { return sim_duration {ns}; }
-    // Rounds to the nearest nanosecond; seconds must be finite (checked by callers at the edge).
+    // The most seconds a duration holds either way, a little inside the int64 nanoseconds
+    // (±9.22e9 s, about 292 years).
+    static constexpr double max_seconds = 9.2e9;
+    // Whether from_seconds(s) can hold s: finite and within ±max_seconds.
+    static constexpr bool representable(double s) { return s > -max_seconds && s < max_seconds; }
+    // Rounds to the nearest nanosecond; s must be representable (checked by callers at the
+    // edge: beyond it the conversion is undefined).
     static constexpr sim_duration from_seconds(double s)
     {
         return sim_duration {static_cast<std::int64_t>(s * 1e9 + (s >= 0 ? 0.5 : -0.5))};

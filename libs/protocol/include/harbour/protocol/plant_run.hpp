@@ -115,6 +115,7 @@ public:
 
 private:
     double t_of(std::int64_t k) const;
+    dynamics::state published_pose() const;
     state_sample make_state() const;
     void publish_state(actions& out);
     void publish_event(std::uint32_t run_id, event_kind kind, std::string reason, actions& out);
@@ -188,8 +189,14 @@ private:
     wall_time start_deadline_{};
 };
 
+// The longest wall-clock wait a RunControl may ask for (s): its step timeout, and in real time
+// the wall time of one step (dt / warp). A day is far beyond any run; the bound keeps every
+// deadline the plant computes from it representable on the wall clock (ns).
+inline constexpr double max_wall_wait_s = 86400.0;
+
 // Why a RunControl cannot be run, or empty when it can (finite initial state, 0 < dt ≤ 10 s,
-// 1 ≤ substeps ≤ 10000, time limit and step timeout > 0, warp > 0 in real time).
+// 1 ≤ substeps ≤ 10000, 0 < time limit ≤ common::sim_duration::max_seconds, 0 < step timeout ≤
+// max_wall_wait_s, in real time warp > 0 and dt / warp ≤ max_wall_wait_s).
 std::string invalid_control(const run_control& rc);
 
 } // namespace harbour::protocol
