@@ -12,6 +12,14 @@
       <Interfaces><NetworkInterface name="${HARBOUR_DDS_INTERFACE}"/></Interfaces>
       <AllowMulticast>false</AllowMulticast>
     </General>
+    <!-- A reliable writer keeps what a reader has not acknowledged. A reader whose process died
+         (SIGKILL) stays matched until its participant's lease (10 s) runs out; with Cyclone's
+         initial watermark (30 kB, about 60 states) the writer's history was full within 1.5 s of
+         a real-time run and every other reader lost the stream with it. 8 MB holds more than
+         the lease's worth of states for many vessels (docs/reliability.md). -->
+    <Internal>
+      <Watermarks><WhcHigh>8MB</WhcHigh><WhcHighInit>8MB</WhcHighInit></Watermarks>
+    </Internal>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>30</MaxAutoParticipantIndex>

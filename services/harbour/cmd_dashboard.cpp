@@ -48,6 +48,7 @@ int run_dashboard(int argc, char** argv)
         cxxopts::value<std::string>()->default_value("info"))("grace",
         "seconds between SIGTERM and SIGKILL when stopping (s, default 3)",
         cxxopts::value<std::string>())("h,help", "this help");
+    harbour::cli::add_security_flag(opts);
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
         "Open the printed URL in a browser; start a run from the page (docs/dashboard.md).\n"
         "Exit status: 0 after Ctrl-C, 1 when a process failed, 2 for bad flags.\n");
@@ -84,6 +85,9 @@ int run_dashboard(int argc, char** argv)
         ship = std::filesystem::absolute(ship).string();
     }
     const std::string vessel = harbour::cli::single_flag(args, "vessel");
+    // --security: every child joins as its own role (the dashboard as dashboard, which may
+    // command: docs/security.md).
+    const std::string security = harbour::cli::read_security_flag(args);
     const std::string uri
         = "file://" + harbour::config::find_share_file("dds/cyclonedds-loopback.xml", bin);
 
@@ -92,6 +96,9 @@ int run_dashboard(int argc, char** argv)
             = {"--domain", std::to_string(domain), "--log-level", level, "--vessel", vessel};
         if (!ship.empty()) {
             a.insert(a.end(), {"--config", ship});
+        }
+        if (!security.empty()) {
+            a.insert(a.end(), {"--security", security});
         }
         a.insert(a.end(), extra.begin(), extra.end());
         return a;

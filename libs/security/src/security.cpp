@@ -460,6 +460,10 @@ std::string cyclone_config(const std::string& dir, std::string_view role)
     x += "<CycloneDDS xmlns=\"https://cdds.io/config\">\n  <Domain Id=\"any\">\n";
     x += "    <General>\n      <Interfaces><NetworkInterface name=\"lo\"/></Interfaces>\n";
     x += "      <AllowMulticast>false</AllowMulticast>\n    </General>\n";
+    // As deploy/dds/cyclonedds-loopback.xml: a dead reader must not fill a writer's history
+    // before its lease runs out.
+    x += "    <Internal><Watermarks><WhcHigh>8MB</WhcHigh><WhcHighInit>8MB</WhcHighInit>"
+         "</Watermarks></Internal>\n";
     x += "    <Discovery>\n      <ParticipantIndex>auto</ParticipantIndex>\n";
     x += "      <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>\n";
     x += "      <Peers><Peer address=\"127.0.0.1\"/></Peers>\n    </Discovery>\n";

@@ -59,6 +59,10 @@ public:
     {
         presence_.add(protocol::endpoint::event_reader, r_event_);
         presence_.add(protocol::endpoint::state_reader, r_state_);
+        // As the CLI does: the processes' Presence then says when their RunControl and
+        // DockingGoal readers are linked to these writers (peers()).
+        presence_.add(protocol::endpoint::control_writer, w_control_);
+        presence_.add(protocol::endpoint::goal_writer, w_goal_);
         watch(c_event_, 1);
         watch(c_state_, 2);
         if (max_wait_ != dds::forever) {
@@ -159,6 +163,9 @@ public:
     }
 
     const std::vector<harbour_msg_RunEvent>& events() const { return events_; }
+    // What the other processes announced and which of their endpoints are linked (read it in a
+    // pump_until predicate, which runs under the node's lock).
+    const protocol::peer_table& peers() const { return presence_.peers(); }
     const std::vector<harbour_msg_ShipState>& all_states() const { return states_; }
 
 protected:

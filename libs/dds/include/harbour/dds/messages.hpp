@@ -54,8 +54,10 @@ inline constexpr const char* state_view_topic_name = "harbour_ShipStateView";
 template <std::size_t N> void set_string(char (&field)[N], std::string_view s)
 {
     if (s.size() >= N) {
-        throw std::length_error(
-            "'" + std::string(s) + "' is longer than " + std::to_string(N - 1) + " characters");
+        // Appended piece by piece: g++ 12 at -O3 warns (-Wrestrict, falsely) on "'" + string.
+        std::string what(1, '\'');
+        what.append(s).append("' is longer than ").append(std::to_string(N - 1));
+        throw std::length_error(what.append(" characters"));
     }
     s.copy(field, s.size());
     field[s.size()] = '\0';

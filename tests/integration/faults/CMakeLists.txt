@@ -1,0 +1,19 @@
+# The fault matrix: each process of a deployment killed or frozen at start-up, mid-run and
+# between runs, lockstep and real time, one case per DDS domain (110–139, 181–199), real
+# processes on loopback. Children always reaped.
+harbour_add_test(fault_matrix_test SOURCES fault_matrix_test.cpp
+  DEPS harbour::dds harbour::ann harbour::test_common nlohmann_json::nlohmann_json
+  ENVIRONMENT CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG} TIMEOUT 120)
+add_dependencies(fault_matrix_test harbour harbour-plant harbour-pilot harbour-controller
+  harbour-wave harbour-logger harbour-nav harbour-dashboard)
+target_compile_definitions(fault_matrix_test PRIVATE
+  HARBOUR_CLI_EXE="$<TARGET_FILE:harbour>"
+  HARBOUR_PLANT_EXE="$<TARGET_FILE:harbour-plant>"
+  HARBOUR_PILOT_EXE="$<TARGET_FILE:harbour-pilot>"
+  HARBOUR_CONTROLLER_EXE="$<TARGET_FILE:harbour-controller>"
+  HARBOUR_WAVE_EXE="$<TARGET_FILE:harbour-wave>"
+  HARBOUR_LOGGER_EXE="$<TARGET_FILE:harbour-logger>"
+  HARBOUR_NAV_EXE="$<TARGET_FILE:harbour-nav>"
+  HARBOUR_DASHBOARD_EXE="$<TARGET_FILE:harbour-dashboard>"
+  HARBOUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HARBOUR_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
