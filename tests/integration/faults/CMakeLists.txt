@@ -17,3 +17,13 @@ target_compile_definitions(fault_matrix_test PRIVATE
   HARBOUR_DASHBOARD_EXE="$<TARGET_FILE:harbour-dashboard>"
   HARBOUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HARBOUR_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# The rows of the matrix that are not signals: a disk filling up under the logger, damaged log,
+# model and ship files, and a partition (iptables on lo) of the pilot in real time; domains
+# 128–130. The disk and partition parts need root and say SKIP without it.
+add_test(NAME fault_disk_files_partition
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_files_partition_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(fault_disk_files_partition PROPERTIES
+  LABELS "integration;faults" TIMEOUT 240
+  ENVIRONMENT CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG})

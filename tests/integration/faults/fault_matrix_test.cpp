@@ -616,15 +616,21 @@ TEST_P(fault_matrix, stated_behaviour_holds)
             // then ends ABORTED by the plant naming it. A dead logger only holds the step
             // timeout: the plant goes on while its answerers answer, and ends the run ABORTED
             // naming the logger once Cyclone drops the logger's participant (its lease, 10 s).
-            const std::string needle = c.p == process::wave ? "wave" : "'" + d.target_name() + "'";
+            // "'pilot'", "wave provider" or "logger" (the missing role at start-up).
+            const std::string needle = c.p == process::wave ? "wave"
+                : c.p == process::logger                    ? "logger"
+                                                            : "'" + d.target_name() + "'";
+            // Not ready at all (start-up): the plant waits its discovery time (5 s) first.
+            const double bound_s = c.ph == phase::start_up ? 5.0
+                : logger_dies                              ? 10.0
+                                                           : lockstep_step_timeout_s;
             if (logger_dies && e->kind != harbour_msg_EVENT_ABORTED) {
                 EXPECT_TRUE(e->kind == harbour_msg_EVENT_DOCKED) << describe(e);
             } else {
                 EXPECT_EQ(e->kind, harbour_msg_EVENT_ABORTED) << describe(e);
                 EXPECT_EQ(std::string(dds::get_string(e->origin)), "plant");
                 EXPECT_NE(describe(e).find(needle), std::string::npos) << describe(e);
-                EXPECT_LE(took_s, (logger_dies ? 10.0 : lockstep_step_timeout_s) + 1.5)
-                    << describe(e);
+                EXPECT_LE(took_s, bound_s + 1.5) << describe(e);
             }
             if (!logger_dies) {
                 EXPECT_TRUE(settle(h, hit, *e, true)) << "no LOGGED for run " << hit;
