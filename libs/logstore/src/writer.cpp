@@ -65,6 +65,16 @@ public:
 
     // One past the largest step, 0 when empty: the next step expected in order.
     std::int64_t end() const { return ranges_.empty() ? 0 : ranges_.rbegin()->second; }
+    bool empty() const { return ranges_.empty(); }
+    // How many steps: a few ranges to add up.
+    std::int64_t count() const
+    {
+        std::int64_t n = 0;
+        for (const auto& [first, end] : ranges_) {
+            n += end - first;
+        }
+        return n;
+    }
 
     // The holes in first..last, as inclusive ranges.
     std::vector<std::pair<std::int64_t, std::int64_t>> missing(
@@ -652,8 +662,9 @@ void writer::add_event(const event_row& e, const std::string& vessel_id)
             .bind(5, std::string_view(vessel_id))
             .bind(6, e.run_id);
         set_outcome_.run();
-        // A run's end is the moment a reader (the campaign, a test) looks: commit it now.
-        commit();
+        // A run's end is the moment a reader (the campaign, a test) looks: commit it now (or
+        // when the caller's hold_commits() ends).
+        commit_now();
         return;
     }
     after_add();
@@ -689,6 +700,9 @@ void writer::store_verdict(const run_key& key, run_track& t, const run_verdict& 
     set_complete_.bind(3, std::string_view(key.vessel_id)).bind(4, key.run_id);
     set_complete_.run();
     t.stored = v.complete;
+    // The verdict is what the logger's bookkeeping and the campaign wait for: on disk now (or
+    // when the caller's hold_commits() ends), with the run's steps and gaps from memory.
+    commit_now();
     if (v.complete) {
         // A complete run needs its steps no more (the verdict is final); a late sample reloads
         // them from the file. Keeps a long-lived logger's memory to the runs still open.
@@ -696,8 +710,6 @@ void writer::store_verdict(const run_key& key, run_track& t, const run_verdict& 
             steps.reset();
         }
     }
-    // The verdict is what the logger's bookkeeping and the campaign wait for: on disk now.
-    commit();
 }
 
 std::optional<run_verdict> writer::finish_run(
@@ -849,9 +861,24 @@ void writer::flush()
 void writer::refresh_run(const run_key& key)
 {
     // Authoritative gap count from what is committed: every stream must hold steps 0..max.
+    // A stream this writer tracks holds exactly the rows of the file (read from it before the
+    // first insert, then every insert that added a row), so its count and largest step are
+    // taken from memory; one it does not is counted in the file. Counting a long run's rows at
+    // every commit would cost more than inserting them.
     std::int64_t gaps = 0;
     std::optional<std::int64_t> last_state;
+    const auto it = runs_.find(key);
     for (int s = 0; s < 3; ++s) {
+        if (it != runs_.end() && it->second->streams[static_cast<std::size_t>(s)]) {
+            const step_set& steps = *it->second->streams[static_cast<std::size_t>(s)];
+            if (!steps.empty()) {
+                gaps += steps.end() - steps.count();
+                if (s == stream_states) {
+                    last_state = steps.end() - 1;
+                }
+            }
+            continue;
+        }
         auto& q = count_stream_[s];
         q.bind(1, std::string_view(key.vessel_id)).bind(2, key.run_id);
         if (q.step() && !q.is_null(1)) {
@@ -871,8 +898,44 @@ void writer::refresh_run(const run_key& key)
     set_steps_gaps_.run();
 }
 
+void writer::commit_now()
+{
+    if (holds_ > 0) {
+        commit_due_ = true;
+        return;
+    }
+    commit();
+}
+
+writer::commit_hold writer::hold_commits()
+{
+    ++holds_;
+    return commit_hold(*this);
+}
+
+void writer::release_hold()
+{
+    if (--holds_ == 0 && commit_due_) {
+        commit();
+    }
+}
+
+writer::commit_hold::~commit_hold()
+{
+    if (w_ == nullptr) {
+        return;
+    }
+    try {
+        w_->release_hold();
+    } catch (const std::exception& e) {
+        // A destructor must not throw; the next commit (poll, flush, destructor) retries.
+        std::cerr << "logstore: commit to " << w_->db_.path() << " failed: " << e.what() << '\n';
+    }
+}
+
 void writer::commit()
 {
+    commit_due_ = false;
     if (!in_batch_) {
         return;
     }

@@ -14,6 +14,8 @@
 #include <bit>
 #include <map>
 #include <set>
+#include <utility>
+#include <vector>
 
 namespace harbour::logger {
 
@@ -382,19 +384,42 @@ struct logger_node::impl {
         }
     }
 
-    // Gives every ended run its verdict: once it is complete, or after the patience.
-    void decide(clock::time_point now, bool force_all)
+    using verdicts = std::vector<std::pair<run_id_key, logstore::run_verdict>>;
+
+    // Gives every ended run its verdict: once it is complete, or after the patience. Under a
+    // writer.hold_commits(), the verdicts are on disk once the hold ends: publish them then.
+    verdicts judge(clock::time_point now, bool force_all)
     {
+        verdicts out;
         for (auto it = undecided.begin(); it != undecided.end();) {
             const bool force = force_all || now - it->second >= opt.verdict_patience;
-            const auto v = writer.finish_run(it->first.first, it->first.second, force);
+            auto v = writer.finish_run(it->first.first, it->first.second, force);
             if (v) {
-                publish_verdict(it->first.first, it->first.second, *v);
+                out.emplace_back(it->first, std::move(*v));
                 it = undecided.erase(it);
             } else {
                 ++it;
             }
         }
+        return out;
+    }
+
+    void publish(const verdicts& decided)
+    {
+        for (const auto& [key, v] : decided) {
+            publish_verdict(key.first, key.second, v);
+        }
+    }
+
+    // Verdicts in one commit, published once committed.
+    void decide(clock::time_point now, bool force_all)
+    {
+        verdicts decided;
+        {
+            auto hold = writer.hold_commits();
+            decided = judge(now, force_all);
+        }
+        publish(decided);
     }
 
     void drain()
@@ -410,8 +435,16 @@ struct logger_node::impl {
     void on_data()
     {
         const auto now = clock::now();
-        drain();
-        decide(now, false);
+        verdicts decided;
+        {
+            // What arrived together is committed together: the terminal events of several
+            // vessels and the verdicts they allow cost one commit, not one each. Verdicts are
+            // published only once that commit is done.
+            auto hold = writer.hold_commits();
+            drain();
+            decided = judge(now, false);
+        }
+        publish(decided);
         writer.poll();
         if (opt.drain_interval.count() > 0) {
             next_drain = now + opt.drain_interval;

@@ -1,7 +1,7 @@
 // logstore: what the logger writes is what the CLI and the trainer read back, gaps are found,
 // committed runs survive a reopen, runs are keyed by (vessel, run), a version-1 file is read and
-// migrated, the completeness verdict follows the run protocol, and a damaged file is a clear
-// error rather than a crash.
+// migrated, the completeness verdict follows the run protocol, commits held for a burst wait for
+// the hold's end, and a damaged file is a clear error rather than a crash.
 
 #include "harbour/logstore/reader.hpp"
 #include "harbour/logstore/schema.hpp"
@@ -902,6 +902,75 @@ TEST_F(logstore_test, samples_out_of_order_and_holes_anywhere_are_tracked)
     w.add_command(make_command(1, 8), boat);
     w.add_state(make_state(1, 10), boat);
     EXPECT_TRUE(w.finish_run(boat, 1, false).value_or(ls::run_verdict{}).complete);
+}
+
+TEST_F(logstore_test, held_commits_wait_for_the_end_of_the_hold)
+{
+    ls::writer_options opt;
+    opt.batch_samples = 1'000'000;
+    opt.batch_interval = std::chrono::hours(1);
+    ls::writer w(db(), opt);
+    {
+        auto hold = w.hold_commits();
+        w.begin_run(make_run(1, 0));
+        write_samples(w, boat, 1, {5, 4});
+        // Each of these commits at once without a hold.
+        end_run(w, boat, 1, ls::outcome_timeout, 5, "plant");
+        EXPECT_TRUE(w.finish_run(boat, 1, false).value_or(ls::run_verdict{}).complete);
+        {
+            auto inner = w.hold_commits(); // nested: only the outermost one commits
+        }
+        const ls::reader r(db());
+        EXPECT_FALSE(r.run(boat, 1).has_value()); // nothing on disk yet
+        EXPECT_EQ(w.counters().commits, 0);
+    }
+    EXPECT_EQ(w.counters().commits, 1);
+    const ls::reader r(db());
+    const auto run = r.run(boat, 1);
+    ASSERT_TRUE(run.has_value());
+    EXPECT_EQ(run->outcome.value_or(""), "TIMEOUT");
+    EXPECT_EQ(run->complete, std::optional<bool>(true));
+    // The verdict let go of the run's steps before the commit: counted in the file instead.
+    EXPECT_EQ(run->steps.value_or(-1), 5);
+    EXPECT_EQ(run->gaps, 0);
+    EXPECT_EQ(r.steps(boat, 1).size(), 6u);
+}
+
+TEST_F(logstore_test, steps_and_gaps_describe_the_rows_after_a_restart_and_a_verdict)
+{
+    {
+        ls::writer w(db());
+        w.begin_run(make_run(1, 0));
+        write_samples(w, boat, 1, {10, 9, -1, {3}}); // states 0..10 but 3, commands 0..9
+    }
+    ls::writer w(db());
+    // Restarted in the middle of the run: it counts on from what the file holds.
+    for (std::int64_t k = 11; k <= 20; ++k) {
+        if (k != 15) {
+            w.add_state(make_state(1, k), boat);
+        }
+        w.add_command(make_command(1, k - 1), boat);
+    }
+    w.flush();
+    {
+        const ls::reader r(db());
+        EXPECT_EQ(r.run(boat, 1)->steps.value_or(-1), 20);
+        EXPECT_EQ(r.run(boat, 1)->gaps, 2); // states 3 and 15
+    }
+    w.add_state(make_state(1, 3), boat);
+    w.add_state(make_state(1, 15), boat);
+    end_run(w, boat, 1, ls::outcome_timeout, 20, "plant");
+    EXPECT_TRUE(w.finish_run(boat, 1, false).value_or(ls::run_verdict{}).complete);
+    {
+        const ls::reader r(db());
+        EXPECT_EQ(r.run(boat, 1)->gaps, 0);
+    }
+    // A late sample after the verdict (the run's steps read back from the file).
+    w.add_state(make_state(1, 22), boat);
+    w.flush();
+    const ls::reader r(db());
+    EXPECT_EQ(r.run(boat, 1)->steps.value_or(-1), 22);
+    EXPECT_EQ(r.run(boat, 1)->gaps, 1); // state 21
 }
 
 TEST_F(logstore_test, a_restarted_writer_decides_runs_logged_earlier)

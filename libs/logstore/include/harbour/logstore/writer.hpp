@@ -75,7 +75,7 @@ public:
     // Stores the event (an event of the same vessel, run, kind and step already logged is a
     // duplicate: a restarted logger receives the TRANSIENT_LOCAL history again); the first
     // terminal one (DOCKED, TIMEOUT, ABORTED, FAULT; STOPPED only while nothing else came) sets
-    // the run's outcome, time_s, reason. Commits at once.
+    // the run's outcome, time_s, reason. Commits at once (under hold_commits(): when it ends).
     void add_event(const event_row& e, const std::string& vessel_id = {});
 
     // The verdict on (vessel, run) once its terminal event (the one that is the outcome) has been
@@ -97,12 +97,12 @@ public:
     // Returns nullopt while the terminal event has not come, or while something is missing and
     // `force` is false (more may still arrive). With force = true it always decides (incomplete,
     // with detail, if anything is missing). When it decides, it stores runs.complete /
-    // runs.complete_detail and commits at once. Deciding twice is harmless: a later call may turn
-    // 0 into 1 if the missing samples arrived meanwhile, never 1 into 0 (a run found complete
-    // stays complete, and the call returns that verdict).
-    // Cheap to call after every sample of an ended run: the steps logged are tracked in memory
-    // (read from the file once per run and stream, so a new writer on an existing file decides
-    // runs logged by an earlier one).
+    // runs.complete_detail and commits at once (under hold_commits(): when it ends). Deciding twice
+    // is harmless: a later call may turn 0 into 1 if the missing samples arrived meanwhile, never 1
+    // into 0 (a run found complete stays complete, and the call returns that verdict). Cheap to
+    // call after every sample of an ended run: the steps logged are tracked in memory (read from
+    // the file once per run and stream, so a new writer on an existing file decides runs logged by
+    // an earlier one).
     std::optional<run_verdict> finish_run(
         const std::string& vessel_id, std::int64_t run_id, bool force);
     // Runs with a terminal event whose verdict is not stored yet, as (vessel, run_id), ordered by
@@ -129,6 +129,34 @@ public:
     // (add_event: sets the outcome, commits). finish_run then decides it.
     void end_live_run(const run_key& key, const std::string& origin, const std::string& reason);
 
+    // While the returned guard lives, the commits that add_event (terminal events) and
+    // finish_run (verdicts) make at once wait until it ends, and are then one commit: for a
+    // caller that hands over a burst of samples together (several vessels ending their runs in
+    // one take), so that a burst costs one commit instead of one per run. Commits by batch size
+    // and interval go on meanwhile. A verdict returned under a hold is on disk once the guard
+    // has ended: publish it after that. Guards nest; the outermost one commits.
+    class commit_hold {
+    public:
+        ~commit_hold();
+        commit_hold(commit_hold&& o) noexcept
+            : w_(o.w_)
+        {
+            o.w_ = nullptr;
+        }
+        commit_hold(const commit_hold&) = delete;
+        commit_hold& operator=(const commit_hold&) = delete;
+        commit_hold& operator=(commit_hold&&) = delete;
+
+    private:
+        friend class writer;
+        explicit commit_hold(writer& w)
+            : w_(&w)
+        {
+        }
+        writer* w_;
+    };
+    [[nodiscard]] commit_hold hold_commits();
+
     // Commits when the batch interval has passed since the batch began. Call it from the
     // service's loop when idle, so that a quiet system still commits on time.
     void poll();
@@ -151,6 +179,9 @@ private:
     void begin_batch();
     void after_add();
     void commit();
+    // A commit that a terminal event or a verdict asks for: now, or at the end of a hold.
+    void commit_now();
+    void release_hold();
     void refresh_run(const run_key& key);
     // The live gap check, before the insert; loads the stream's steps from the file first.
     void track(const run_key& key, run_track& t, int stream, std::int64_t step);
@@ -189,6 +220,8 @@ private:
     statement last_state_;
 
     bool in_batch_ = false;
+    int holds_ = 0; // hold_commits() guards alive
+    bool commit_due_ = false; // a commit_now() waits for the last guard
     std::size_t pending_ = 0;
     std::chrono::steady_clock::time_point batch_start_{};
     std::map<run_key, std::unique_ptr<run_track>> runs_;
