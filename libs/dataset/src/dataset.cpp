@@ -157,7 +157,7 @@ samples load(const std::string& db_path, const selection& sel, ann::feature_set 
 
     // The run ids select every vessel's run of that id; the rows of runs not chosen (another
     // vessel's run of a chosen id) are dropped below.
-    const auto rows = log.dataset(ids, {}, false, sel.only_complete);
+    const auto rows = log.dataset(ids, {}, false, sel.only_complete, sel.label_source);
     out.features = features;
     out.source = db_path;
     const auto nf = static_cast<Eigen::Index>(ann::feature_quantities(features).size());
@@ -325,6 +325,7 @@ json data_json(const samples& s, const selection& sel)
     return json{{"db", s.source}, {"condition", std::string(to_string(sel.condition))},
         {"commander", sel.commander.empty() ? json(nullptr) : json(sel.commander)},
         {"only_docked", sel.only_docked}, {"only_complete", sel.only_complete},
+        {"label_source", sel.label_source.empty() ? json(nullptr) : json(sel.label_source)},
         {"feature_set", std::string(ann::to_string(s.features))}, {"samples", s.x.cols()},
         {"dropped_non_finite", s.dropped_non_finite}, {"runs", std::move(runs)},
         {"left_out_incomplete", std::move(left_out)}};

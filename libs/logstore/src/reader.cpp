@@ -295,10 +295,30 @@ std::vector<event_row> reader::events(std::int64_t run_id) const
 }
 
 std::vector<dataset_row> reader::dataset(const std::vector<std::int64_t>& run_ids,
-    const std::string& condition, bool only_docked, bool only_complete) const
+    const std::string& condition, bool only_docked, bool only_complete,
+    const std::string& label_source) const
 {
     std::string sql;
-    if (version_ >= 2) {
+    if (!label_source.empty() && version_ >= 2) {
+        // The command of that source where the run obeyed it, else that source's shadow label
+        // (?2): a state the source commanded and one it only watched teach the same thing.
+        const bool shadow = has_shadow_commands(db_);
+        sql = "SELECT s.vessel_id, s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r, ";
+        sql += shadow ? "COALESCE(c.rudder, h.rudder), COALESCE(c.rpm, h.rpm) "
+                      : "c.rudder, c.rpm ";
+        sql += "FROM states s "
+               "LEFT JOIN commands c ON c.vessel_id = s.vessel_id AND c.run_id = s.run_id "
+               "AND c.step = s.step AND c.source = ?2 ";
+        if (shadow) {
+            sql += "LEFT JOIN shadow_commands h ON h.vessel_id = s.vessel_id AND h.run_id = "
+                   "s.run_id AND h.step = s.step AND h.source = ?2 ";
+        }
+        sql += "JOIN runs r ON r.vessel_id = s.vessel_id AND r.run_id = s.run_id WHERE ";
+        sql += shadow ? "(c.step IS NOT NULL OR h.step IS NOT NULL)" : "c.step IS NOT NULL";
+        if (only_complete) {
+            sql += " AND (r.complete IS NULL OR r.complete <> 0)";
+        }
+    } else if (version_ >= 2) {
         sql = "SELECT s.vessel_id, s.run_id, s.step, s.t, s.x, s.y, s.psi, s.u, s.v, s.r, "
               "c.rudder, c.rpm FROM states s "
               "JOIN commands c ON c.vessel_id = s.vessel_id AND c.run_id = s.run_id "
@@ -313,6 +333,9 @@ std::vector<dataset_row> reader::dataset(const std::vector<std::int64_t>& run_id
               "s.v, s.r, c.rudder, c.rpm FROM states s "
               "JOIN commands c ON c.run_id = s.run_id AND c.step = s.step "
               "JOIN runs r ON r.run_id = s.run_id WHERE 1";
+        if (!label_source.empty()) {
+            sql += " AND c.source = ?2";
+        }
     }
     if (!condition.empty()) {
         sql += " AND r.condition = ?1";
@@ -336,6 +359,9 @@ std::vector<dataset_row> reader::dataset(const std::vector<std::int64_t>& run_id
     statement q(db_, sql);
     if (!condition.empty()) {
         q.bind(1, std::string_view(condition));
+    }
+    if (!label_source.empty()) {
+        q.bind(2, std::string_view(label_source));
     }
     std::vector<dataset_row> out;
     while (q.step()) {

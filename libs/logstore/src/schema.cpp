@@ -132,6 +132,18 @@ CREATE TABLE IF NOT EXISTS events (
 CREATE INDEX IF NOT EXISTS events_by_run ON events (vessel_id, run_id);
 )sql";
 
+// What a commander in shadow would have commanded at each state (the ShipCommandShadow topic): an
+// optional table beside the version-3 ones. Every writer creates it when missing, whatever the
+// file's version, and readers that do not know it never look at it, so it needs no version of
+// its own. Keyed by source as well: a shadow pilot and a shadow network may label the same step.
+constexpr const char* create_shadow_sql = R"sql(
+CREATE TABLE IF NOT EXISTS shadow_commands (
+    vessel_id TEXT NOT NULL, run_id INTEGER NOT NULL, step INTEGER NOT NULL, t REAL,
+    rudder REAL, rpm REAL, source TEXT NOT NULL,
+    PRIMARY KEY (vessel_id, run_id, step, source)
+) WITHOUT ROWID;
+)sql";
+
 // Version 2 → 3, in the caller's transaction: columns added in place (no copy; ADD COLUMN of a
 // nullable column without a default only rewrites the schema). Migrated runs keep source NULL:
 // a version-2 writer never recorded it, and guessing "simulation" could be wrong.
@@ -245,6 +257,7 @@ void ensure_schema(database& db)
         } else {
             db.exec(create_v3_sql);
         }
+        db.exec(create_shadow_sql);
         db.exec("PRAGMA user_version = " + std::to_string(schema_version));
         db.exec("COMMIT");
     } catch (...) {
@@ -255,6 +268,11 @@ void ensure_schema(database& db)
         }
         throw;
     }
+}
+
+bool has_shadow_commands(const database& db)
+{
+    return has_table(db, "shadow_commands");
 }
 
 int check_schema(const database& db)

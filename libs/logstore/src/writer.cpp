@@ -240,6 +240,9 @@ writer::writer(const std::string& path, writer_options options)
     , insert_command_(db_,
           "INSERT OR IGNORE INTO commands (vessel_id, run_id, step, t, rudder, rpm, source) "
           "VALUES (?, ?, ?, ?, ?, ?, ?)")
+    , insert_shadow_(db_,
+          "INSERT OR IGNORE INTO shadow_commands (vessel_id, run_id, step, t, rudder, rpm, "
+          "source) VALUES (?, ?, ?, ?, ?, ?, ?)")
     , insert_wave_(db_,
           "INSERT OR IGNORE INTO wave_forces (vessel_id, run_id, step, t, x_n, y_n, n_nm, "
           "eta_surge_m, eta_sway_m, eta_yaw_rad) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
@@ -583,6 +586,27 @@ void writer::add_command(const command_row& c, const std::string& vessel_id)
         .bind(7, std::string_view(c.source));
     insert_sample(
         insert_command_, {vessel_id, c.run_id}, stream_commands, c.step, counters_.commands);
+}
+
+void writer::add_shadow_command(const command_row& c, const std::string& vessel_id)
+{
+    // No run row, gap tracking or verdict: a shadow's labels say nothing about whether the run
+    // itself was logged whole, and may come after its verdict.
+    begin_batch();
+    insert_shadow_.bind(1, std::string_view(vessel_id))
+        .bind(2, c.run_id)
+        .bind(3, c.step)
+        .bind(4, c.t)
+        .bind(5, c.rudder)
+        .bind(6, c.rpm)
+        .bind(7, std::string_view(c.source));
+    insert_shadow_.run();
+    if (db_.changes() == 0) {
+        ++counters_.duplicates;
+    } else {
+        ++counters_.shadow_commands;
+    }
+    after_add();
 }
 
 void writer::add_wave(const wave_row& w, const std::string& vessel_id)

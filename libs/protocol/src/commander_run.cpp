@@ -289,6 +289,10 @@ void commander_side::on_states(std::span<const arrived_state> states, actions& o
         if (!take_one(a, out)) {
             continue;
         }
+        if (settings_.answer_every_state) {
+            answer(memory(a.state.vessel), a, out);
+            continue;
+        }
         bool replaced = false;
         for (auto& n : newest_) {
             if (n->state.vessel == a.state.vessel) {

@@ -38,6 +38,8 @@ protocol::commander_settings settings_of(const commander_options& o)
     s.vessel = o.vessel;
     s.source = to_protocol(o.source);
     s.stale_after_s = o.stale_after_s;
+    // A shadow's answers are labels of the states a run visited: one for each.
+    s.answer_every_state = o.shadow;
     return s;
 }
 } // namespace

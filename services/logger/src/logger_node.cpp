@@ -109,6 +109,7 @@ struct logger_node::impl {
     dds::topic<harbour_msg_DockingGoal> t_goal;
     dds::topic<harbour_msg_RunEvent> t_event;
     dds::topic<harbour_msg_ShipState> t_truth;
+    dds::topic<harbour_msg_ShipCommand> t_shadow;
     dds::reader<harbour_msg_ShipState> r_state;
     dds::reader<harbour_msg_ShipCommand> r_command;
     dds::reader<harbour_msg_WaveForce> r_wave;
@@ -116,8 +117,9 @@ struct logger_node::impl {
     dds::reader<harbour_msg_DockingGoal> r_goal;
     dds::reader<harbour_msg_RunEvent> r_event;
     dds::reader<harbour_msg_ShipState> r_truth;
+    dds::reader<harbour_msg_ShipCommand> r_shadow;
     dds::writer<harbour_msg_RunEvent> w_event;
-    dds::read_condition c_state, c_command, c_wave, c_control, c_goal, c_event, c_truth;
+    dds::read_condition c_state, c_command, c_wave, c_control, c_goal, c_event, c_truth, c_shadow;
     node::presence_link presence;
     logger_counters counters;
     // Runs that ended and wait for their verdict: when their terminal event was logged.
@@ -139,6 +141,7 @@ struct logger_node::impl {
         , t_goal(n.pp())
         , t_event(n.pp())
         , t_truth(n.pp(), dds::truth_topic_name)
+        , t_shadow(n.pp(), dds::shadow_command_topic_name)
         , r_state(n.pp(), t_state, dds::qos::state_stream())
         , r_command(n.pp(), t_command, dds::qos::state_stream())
         , r_wave(n.pp(), t_wave, dds::qos::state_stream())
@@ -146,6 +149,7 @@ struct logger_node::impl {
         , r_goal(n.pp(), t_goal, dds::qos::latched_record())
         , r_event(n.pp(), t_event, dds::qos::events())
         , r_truth(n.pp(), t_truth, dds::qos::state_stream())
+        , r_shadow(n.pp(), t_shadow, dds::qos::state_stream())
         , w_event(n.pp(), t_event, dds::qos::events())
         , c_state(r_state)
         , c_command(r_command)
@@ -154,6 +158,7 @@ struct logger_node::impl {
         , c_goal(r_goal)
         , c_event(r_event)
         , c_truth(r_truth)
+        , c_shadow(r_shadow)
         , presence(n, opt.name, protocol::role_bit(protocol::role::logger), opt.vessel)
     {
         presence.add(ep::state_reader, r_state);
@@ -164,7 +169,7 @@ struct logger_node::impl {
         presence.add(ep::control_reader, r_control);
         presence.add(ep::goal_reader, r_goal);
         for (const dds::read_condition* c :
-            {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event, &c_truth}) {
+            {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event, &c_truth, &c_shadow}) {
             n.on_trigger(*c, [this] { on_data(); });
         }
         n.on_timer([this](clock::time_point now) { on_timer(now); },
@@ -298,6 +303,18 @@ struct logger_node::impl {
             }
             ++counters.commands;
             writer.add_command(
+                {c.run_id, c.step, c.t, c.rudder, c.rpm, command_source_name(c.source)},
+                std::string(vessel));
+        });
+        // What a commander in shadow would have commanded: labels beside the run, never the
+        // command the plant obeyed.
+        r_shadow.take_each([this](const harbour_msg_ShipCommand& c, const dds_sample_info_t&) {
+            const auto vessel = dds::get_string(c.vessel_id);
+            if (!accept(vessel, c.run_id, c.step, "ShipCommandShadow")) {
+                return;
+            }
+            ++counters.shadow_commands;
+            writer.add_shadow_command(
                 {c.run_id, c.step, c.t, c.rudder, c.rpm, command_source_name(c.source)},
                 std::string(vessel));
         });
@@ -448,8 +465,8 @@ struct logger_node::impl {
         writer.poll();
         if (opt.drain_interval.count() > 0) {
             next_drain = now + opt.drain_interval;
-            for (const dds::read_condition* c :
-                {&c_state, &c_command, &c_wave, &c_control, &c_goal, &c_event, &c_truth}) {
+            for (const dds::read_condition* c : {&c_state, &c_command, &c_wave, &c_control, &c_goal,
+                     &c_event, &c_truth, &c_shadow}) {
                 n.pause(*c, next_drain);
             }
         }
@@ -481,11 +498,12 @@ struct logger_node::impl {
         const auto& c = counters;
         const auto& w = writer.counters();
         return fmt::format("logged {} states, {} truth states, {} live states, {} commands, {} "
-                           "wave forces, {} events, {} runs started; {} ignored, {} duplicates, "
+                           "shadow commands, {} wave forces, {} events, {} runs started; {} "
+                           "ignored, {} duplicates, "
                            "{} gaps ({} missing steps); runs complete {}, incomplete {}; {} "
                            "commits to {}",
-            c.states, c.truth, c.live, c.commands, c.waves, c.events, c.controls, c.ignored,
-            w.duplicates, c.gaps, c.missing_steps, c.complete, c.incomplete, w.commits,
+            c.states, c.truth, c.live, c.commands, c.shadow_commands, c.waves, c.events, c.controls,
+            c.ignored, w.duplicates, c.gaps, c.missing_steps, c.complete, c.incomplete, w.commits,
             writer.path());
     }
 };

@@ -31,6 +31,11 @@ struct selection {
     // must have is missing). Runs not decided (complete NULL: old logs, a logger that never
     // decided) are taken.
     bool only_complete = true;
+    // Empty: a sample's target is the command that answered its state. A source ("PILOT"): the
+    // command of that source where one answered it, else what that source in shadow would have
+    // commanded (the log's shadow_commands), so that runs another commander flew teach what the
+    // demonstrator would have done in their states; states it labelled neither way are left out.
+    std::string label_source;
 };
 
 struct run_summary {

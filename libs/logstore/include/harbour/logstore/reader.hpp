@@ -71,9 +71,12 @@ public:
     // every vessel (each row names its vessel). `condition` empty means any condition;
     // `only_docked` keeps runs whose outcome is DOCKED; `only_complete` leaves out runs whose log
     // is known to be incomplete (runs.complete = 0; a run not decided is kept).
+    // With `label_source` ("PILOT", …) a state's target is the command of that source where
+    // one answered it, else that source's shadow label (shadow_commands); states with neither
+    // are left out.
     std::vector<dataset_row> dataset(const std::vector<std::int64_t>& run_ids = {},
-        const std::string& condition = {}, bool only_docked = false,
-        bool only_complete = false) const;
+        const std::string& condition = {}, bool only_docked = false, bool only_complete = false,
+        const std::string& label_source = {}) const;
 
     // Steps missing from each stream of a run (holes in 0..max), recomputed from the data.
     std::vector<gap_report> gaps(const std::string& vessel_id, std::int64_t run_id) const;

@@ -29,4 +29,8 @@ void ensure_schema(database& db);
 // version (1, 2 or 3). Throws bad_database with a one-line reason otherwise. Reads only.
 int check_schema(const database& db);
 
+// True when the file has the optional shadow_commands table (what a commander in shadow would
+// have commanded; created by every writer since it exists, whatever the schema version).
+bool has_shadow_commands(const database& db);
+
 } // namespace harbour::logstore

@@ -33,6 +33,7 @@ struct writer_options {
 // What the writer has done, for the one-line summary at exit.
 struct writer_counters {
     std::int64_t states = 0, commands = 0, waves = 0, events = 0, runs = 0;
+    std::int64_t shadow_commands = 0; // rows added to shadow_commands
     std::int64_t duplicates = 0; // samples whose (vessel, run, step) was already logged (ignored)
     std::int64_t missing_steps = 0; // steps found missing (sum of every gap_report::count)
     std::int64_t commits = 0;
@@ -72,6 +73,10 @@ public:
         const state_row& s, const std::string& vessel_id = {}, const state_nav* nav = nullptr);
     void add_command(const command_row& c, const std::string& vessel_id = {});
     void add_wave(const wave_row& w, const std::string& vessel_id = {});
+    // What a commander in shadow would have commanded at state c.step (shadow_commands; a
+    // duplicate of the same vessel, run, step and source is ignored). Not part of the run's
+    // verdict: the plant never obeyed it.
+    void add_shadow_command(const command_row& c, const std::string& vessel_id = {});
     // Stores the event (an event of the same vessel, run, kind and step already logged is a
     // duplicate: a restarted logger receives the TRANSIENT_LOCAL history again); the first
     // terminal one (DOCKED, TIMEOUT, ABORTED, FAULT; STOPPED only while nothing else came) sets
@@ -204,6 +209,7 @@ private:
     statement update_goal_;
     statement insert_state_;
     statement insert_command_;
+    statement insert_shadow_;
     statement insert_wave_;
     statement insert_event_;
     statement set_outcome_;

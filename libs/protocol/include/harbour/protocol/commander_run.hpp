@@ -93,6 +93,10 @@ struct commander_settings {
     command_source source = command_source::pilot;
     // A state older than this by its measurement time is no state (s).
     double stale_after_s = 0.3;
+    // Answer every state of a vessel that arrived together, in order, rather than only the
+    // newest: for a commander in shadow, whose answers label each state a run visited and which
+    // no step waits for (so it may receive several at once).
+    bool answer_every_state = false;
 };
 
 struct commander_counters {
@@ -128,7 +132,8 @@ public:
     void on_control(const run_control& rc, actions& out);
     void on_goal(const goal_sample& g, actions& out);
     // States that arrived together, in arrival order. Every one is checked for docking (none may
-    // be skipped); of several states of one vessel only the newest is answered.
+    // be skipped); of several states of one vessel only the newest is answered (every one with
+    // answer_every_state).
     void on_states(std::span<const arrived_state> states, actions& out);
 
 private:

@@ -44,9 +44,10 @@ struct commander_options {
     // sentence, with a 10 Hz feed's own age (≤ 0.1 s) well inside it.
     double stale_after_s = 0.3;
     // Shadow (docs/dashboard.md): answer the states of every run whatever RunControl.commander
-    // names, but publish the commands on the shadow topic (dds::shadow_command_topic_name) and
-    // raise no RunEvents, so that the plant never obeys it and no run ends by it. Announced as a
-    // monitor, never as a commander a run could wait for.
+    // names (every state, not only the newest of those that arrived together), but publish the
+    // commands on the shadow topic (dds::shadow_command_topic_name) and raise no RunEvents, so
+    // that the plant never obeys it and no run ends by it. Announced as a monitor, never as a
+    // commander a run could wait for.
     bool shadow = false;
 };
 

@@ -43,6 +43,7 @@ struct logger_options {
 // What a user of the logger cares about; summary() prints them on one line.
 struct logger_counters {
     std::uint64_t states = 0, commands = 0, waves = 0, events = 0, controls = 0, goals = 0;
+    std::uint64_t shadow_commands = 0; // a shadow commander's labels (ShipCommandShadow)
     std::uint64_t truth = 0; // states of the truth topic, in runs (vessel "<v>.truth")
     std::uint64_t live = 0; // states of no run (run_id 0), in the session's live runs
     std::uint64_t ignored
