@@ -118,7 +118,9 @@ void plant_vessel::publish_event(
     e.vessel = vessel_;
     e.run_id = run_id;
     e.kind = kind;
-    e.step = k_;
+    // −1: the run ended before its first state (a lockstep run never ready, or stopped while
+    // discovering), so nobody waits for a state 0 that was never published.
+    e.step = ph_ == phase::discovering && kind != event_kind::started ? -1 : k_;
     e.t_s = pose.t_s;
     e.s = pose.s;
     e.origin = settings_.name;

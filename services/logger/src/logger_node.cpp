@@ -338,7 +338,8 @@ struct logger_node::impl {
             if (e.kind == harbour_msg_EVENT_LOGGED) {
                 return; // a verdict, ours or another logger's: not part of the run
             }
-            if (!accept(vessel, e.run_id, e.step, "RunEvent")) {
+            // A run that ended before its first state ends at step −1 (the plant's RunEvent).
+            if (!accept(vessel, e.run_id, e.step == -1 ? 0 : e.step, "RunEvent")) {
                 return;
             }
             ++counters.events;

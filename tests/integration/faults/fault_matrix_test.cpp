@@ -323,6 +323,9 @@ std::string run_cli(const std::string& args)
 
 std::vector<logged_run> logged_runs(const std::string& db)
 {
+    if (!fs::exists(db)) {
+        return {}; // a logger killed before it made its file
+    }
     const std::string out = run_cli("runs --json --db " + db);
     std::vector<logged_run> runs;
     const auto j = nlohmann::json::parse(out, nullptr, false);
@@ -350,6 +353,9 @@ std::vector<logged_run> logged_runs(const std::string& db)
 
 std::string integrity(const std::string& db)
 {
+    if (!fs::exists(db)) {
+        return "ok"; // nothing was ever committed (and sqlite3 would make the file)
+    }
     std::string out;
     const std::string cmd = "sqlite3 " + db + " 'pragma integrity_check' 2>&1";
     if (FILE* p = ::popen(cmd.c_str(), "r")) {
@@ -495,7 +501,8 @@ bool settle(harness& h, std::uint32_t run, const harbour_msg_RunEvent& end, bool
     return h.pump_until(
         [&] {
             const auto s = h.states(run);
-            const bool last_state = !s.empty() && s.back().step >= end.step;
+            // Step −1: the run ended before its first state.
+            const bool last_state = end.step < 0 || (!s.empty() && s.back().step >= end.step);
             bool logged = !with_logger;
             for (const auto& e : h.events()) {
                 logged = logged

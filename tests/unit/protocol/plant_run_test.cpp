@@ -132,6 +132,8 @@ TEST_F(plant_fixture, waits_for_a_late_commander_and_names_the_missing_one_on_ti
     EXPECT_EQ(e->reason,
         "not ready within 5.0 s: waiting for commander 'controller' for vessel 'boat2' (none "
         "announced)");
+    // It never published a state: its end says step −1, not a state 0 to wait for.
+    EXPECT_EQ(e->step, -1);
 }
 
 TEST_F(plant_fixture, an_unanswered_state_is_sent_again_with_growing_intervals)
