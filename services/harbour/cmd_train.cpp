@@ -24,6 +24,7 @@
 #include "harbour/node/presence.hpp"
 #include "harbour/protocol/peers.hpp"
 #include "harbour/security/security.hpp"
+#include "training.hpp"
 
 #include <cxxopts.hpp>
 
@@ -52,6 +53,11 @@ namespace ann = harbour::ann;
 namespace ds = harbour::dataset;
 using harbour::common::input_error;
 using json = nlohmann::json;
+using harbour::cli::evaluation_json;
+using harbour::cli::make_model;
+using harbour::cli::metrics_json;
+using harbour::cli::physical_test_mse;
+using harbour::cli::utc_now;
 
 struct train_config {
     std::string db;
@@ -437,78 +443,6 @@ struct file_closer {
     void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
-json number_or_null(double v)
-{
-    return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
-json evaluation_json(const ann::evaluation& e)
-{
-    const auto& h = e.result.history;
-    return json{{"architecture", ann::describe(e.arch)}, {"train_mse", number_or_null(e.train_mse)},
-        {"validation_mse", number_or_null(e.validation_mse)},
-        {"test_mse", number_or_null(e.test_mse)},
-        {"final_train_loss", h.empty() ? json(nullptr) : number_or_null(h.back().train_loss)},
-        {"train_seconds", e.result.seconds}, {"epochs_run", e.result.epochs_run},
-        {"best_epoch", e.result.best_epoch}, {"stopped_early", e.result.stopped_early}};
-}
-
-// Mean squared error per target in physical units (rad², rpm²) on the test part.
-json physical_test_mse(const ann::model& m, const ann::split_data& raw)
-{
-    if (raw.x_test.cols() == 0) {
-        return nullptr;
-    }
-    const Eigen::MatrixXd p = m.predict_batch(raw.x_test);
-    json j = json::object();
-    for (Eigen::Index t = 0; t < p.rows(); ++t) {
-        const double mse
-            = (p.row(t) - raw.y_test.row(t)).squaredNorm() / static_cast<double>(p.cols());
-        j[m.targets[static_cast<std::size_t>(t)].name + "_"
-            + m.targets[static_cast<std::size_t>(t)].unit + "2"]
-            = mse;
-    }
-    return j;
-}
-
-std::string utc_now()
-{
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
-}
-
-json training_json(const train_config& c, const ann::architecture& a)
-{
-    return json{{"hidden_layers", a.layers}, {"width", a.width},
-        {"activation", std::string(ann::to_string(a.hidden))}, {"epochs", c.train.epochs},
-        {"batch_size", c.train.batch_size}, {"alpha", c.train.alpha}, {"solver", "adam"},
-        {"learning_rate", c.train.adam.learning_rate}, {"beta1", c.train.adam.beta1},
-        {"beta2", c.train.adam.beta2}, {"epsilon", c.train.adam.epsilon},
-        {"shuffle", c.train.shuffle}, {"init", "glorot-uniform (sklearn)"},
-        {"early_stopping", c.train.stop == ann::stopping::validation},
-        {"patience", c.train.patience}, {"tol", c.train.tol}};
-}
-
-ann::model make_model(const train_config& c, const ds::samples& s, const ann::prepared_data& p,
-    const ann::evaluation& e, json metrics, json provenance)
-{
-    ann::model m;
-    m.network = e.result.network;
-    m.input_scaler = p.input_scaler;
-    m.output_scaler = p.output_scaler;
-    m.features = ann::feature_quantities(s.features);
-    m.targets = ann::target_quantities();
-    m.feature_set = std::string(ann::to_string(s.features));
-    m.metrics = std::move(metrics);
-    m.training = training_json(c, e.arch);
-    m.provenance = std::move(provenance);
-    return m;
-}
-
 void write_text(const std::filesystem::path& path, const std::string& text)
 {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -763,12 +697,7 @@ int run_train(int argc, char** argv)
         {"harbour_version", "0.1.0"}, {"kernel_isa", std::string(ann::kernel_isa())},
         {"command", c.command_line}};
     auto metrics_for = [&](const ann::evaluation& e, const char* selected_by) {
-        json m = evaluation_json(e);
-        m["mse_definition"] = "mean over samples and outputs of the squared error on the "
-                              "standardised targets (no 1/2, no L2 term)";
-        m["final_train_loss_definition"] = "scikit-learn's loss_: 1/2 mean squared error + "
-                                           "alpha/(2 n_batch) sum W^2, averaged over the last "
-                                           "epoch's batches";
+        json m = metrics_json(e);
         if (c.grid) {
             m["selected_by"] = selected_by;
             m["grid"]
@@ -779,7 +708,7 @@ int run_train(int argc, char** argv)
         return m;
     };
     json metrics = metrics_for(best, "validation_mse");
-    ann::model model = make_model(c, s, p, best, metrics, provenance);
+    ann::model model = make_model(c.train, s, p, best, metrics, provenance);
     model.metrics["test_mse_physical"] = physical_test_mse(model, raw);
     ann::save_model(model, c.out);
 
@@ -798,8 +727,8 @@ int run_train(int argc, char** argv)
         write_loss_csv(dir / "loss.csv", best.result);
         if (c.grid) {
             write_grid_csv(dir / "grid.csv", results, chosen, paper);
-            ann::model pm = make_model(
-                c, s, p, results[paper], metrics_for(results[paper], "train_mse"), provenance);
+            ann::model pm = make_model(c.train, s, p, results[paper],
+                metrics_for(results[paper], "train_mse"), provenance);
             pm.metrics["test_mse_physical"] = physical_test_mse(pm, raw);
             ann::save_model(pm, (dir / "paper_choice_model.json").string());
             write_loss_csv(dir / "paper_choice_loss.csv", results[paper].result);

@@ -130,6 +130,7 @@ struct cosim_session::impl {
     launch::process* logger = nullptr;
     launch::process* plant = nullptr;
     launch::process* commander = nullptr;
+    launch::process* shadow = nullptr;
     launch::process* wave = nullptr;
     launch::process* nav = nullptr;
     launch::process* gpsd = nullptr;
@@ -229,7 +230,9 @@ struct cosim_session::impl {
         namespace ep = protocol::endpoint;
         const auto& t = client->presence().peers();
         for (const auto& p : t.peers()) {
-            if (p.has(protocol::role::monitor) || p.has(protocol::role::client)) {
+            // A shadow pilot is a monitor, but one that must label the first run's states too.
+            const bool shadow = o.shadow_pilot && p.name == "pilot-shadow";
+            if ((p.has(protocol::role::monitor) && !shadow) || p.has(protocol::role::client)) {
                 continue;
             }
             for (const auto& [w, r, what] :
@@ -312,6 +315,9 @@ cosim_session::cosim_session(session_options options)
     }
     if (o.commander == "controller" && o.model.empty() && !o.attach) {
         throw common::input_error("the controller needs a model file");
+    }
+    if (o.shadow_pilot && o.attach) {
+        throw common::input_error("a shadow pilot is started by the session, never attached to");
     }
     if (o.vessels < 1) {
         throw common::input_error("--vessels: must be at least 1");
@@ -426,6 +432,14 @@ cosim_session::cosim_session(session_options options)
                                             answering_args({"--model", o.model}), cpus.commander),
             sink);
     }
+    if (o.shadow_pilot) {
+        // Shares the commander's CPU: it answers the same states, off the lockstep's critical
+        // path (no step waits for it).
+        s.shadow = &s.children.start(
+            spec("pilot-shadow", "harbour-pilot",
+                answering_args({"--shadow", "--name", "pilot-shadow"}), cpus.commander),
+            sink);
+    }
     if (o.with_waves) {
         s.wave
             = &s.children.start(spec("wave", "harbour-wave", answering_args({}), cpus.wave), sink);
@@ -469,6 +483,9 @@ cosim_session::cosim_session(session_options options)
         }
     }
     std::vector<std::string> names = {"plant", o.commander, "logger"};
+    if (o.shadow_pilot) {
+        names.push_back("pilot-shadow");
+    }
     if (o.with_waves) {
         names.push_back("wave");
     }
@@ -625,12 +642,14 @@ bool cosim_session::stop()
               }
           };
     std::vector<launch::process*> producers;
-    for (auto* p : {s.commander, s.wave, s.nav, s.gpsd, s.plant}) {
+    for (auto* p : {s.commander, s.shadow, s.wave, s.nav, s.gpsd, s.plant}) {
         if (p != nullptr) {
             producers.push_back(p);
         }
     }
-    if (s.all_logged) {
+    // A shadow's labels are not part of any run's verdict: the logger goes last so that it
+    // takes every label the shadow wrote.
+    if (s.all_logged && s.shadow == nullptr) {
         // The logger confirmed every run: nothing is left for it, all go at once.
         producers.push_back(s.logger);
         stop_together(producers, 10s);

@@ -33,6 +33,11 @@ struct session_options {
     // `model`, a model file).
     std::string commander = "pilot";
     std::string model;
+    // Also start harbour-pilot in shadow (named "pilot-shadow"): it answers every state on the
+    // ShipCommandShadow topic, which the plant never obeys and the logger keeps beside the run
+    // (shadow_commands), so that each state another commander visited carries the label the
+    // demonstrator would have given it. Not with `attach`.
+    bool shadow_pilot = false;
     // CPU placement of the children: "auto" pins them when this process may use exactly two
     // CPUs (launch::place_cosim), "off" leaves them to the scheduler.
     std::string pin = "auto";
