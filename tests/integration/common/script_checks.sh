@@ -3,6 +3,7 @@
 #   check NAME OK(1|0) [DETAIL]   prints PASS/FAIL NAME: DETAIL and counts it
 #   pids+=($!)                    a process to stop at the end (its own pid, not a subshell's)
 #   stop_processes                SIGTERM each, SIGKILL after 5 s, reap; safe to call twice
+#   bg LOG PROGRAM ARGS...        PROGRAM in the background, output to LOG, added to pids
 passed=0
 failed=0
 pids=()
@@ -19,4 +20,10 @@ stop_processes() {
     wait "$p" 2>/dev/null
   done
   return 0
+}
+bg() {
+  local log=$1
+  shift
+  (exec "$@" >"$log" 2>&1) &
+  pids+=($!)
 }

@@ -25,12 +25,6 @@ cleanup() {
   return 0
 }
 trap cleanup EXIT
-bg() { # LOG PROGRAM ARGS...: in the background, $! the program itself
-  local log=$1
-  shift
-  (exec "$@" >"$log" 2>&1) &
-  pids+=($!)
-}
 mkdir -p "$work"
 cd "$work" || exit 1
 h="$bin/harbour"

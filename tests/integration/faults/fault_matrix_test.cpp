@@ -5,10 +5,10 @@
 // test-side participant playing the CLI. Each case asserts its stated behaviour and prints one
 // "matrix |" line with what happened and how long it took; every child is reaped on every path.
 
-#include "cli_harness.hpp"
 #include "constant_model.hpp"
 #include "harbour/ann/model.hpp"
 #include "harbour/dds/dds.hpp"
+#include "recording_harness.hpp"
 #include "test_process.hpp"
 
 #include <gtest/gtest.h>
@@ -102,23 +102,13 @@ std::unique_ptr<child_process> start(const fault_case& c, const std::string& exe
 }
 
 // The CLI's side plus a recorder of every ShipCommand with its arrival time (real time: when the
-// commander went to rpm 0).
-class harness : public harbour::test::cli_harness {
+// commanders answered rpm 0).
+class harness : public harbour::test::recording_harness {
 public:
     explicit harness(int domain)
-        : cli_harness(domain, 20ms)
-        , t_command_(participant())
-        , r_command_(participant(), t_command_, dds::qos::state_stream())
-        , c_command_(r_command_)
+        : recording_harness(domain)
     {
-        watch(c_command_, 3);
     }
-
-    struct stamped_command {
-        harbour_msg_ShipCommand c;
-        steady::time_point at;
-    };
-    const std::vector<stamped_command>& commands() const { return commands_; }
 
     // The states of a run, one per step (an unanswered state may come again).
     std::vector<harbour_msg_ShipState> states(std::uint32_t run) const
@@ -136,24 +126,6 @@ public:
         const auto s = states(run);
         return s.empty() ? -1.0 : s.back().t;
     }
-
-protected:
-    void drain() override
-    {
-        cli_harness::drain();
-        std::vector<harbour_msg_ShipCommand> cs;
-        r_command_.take(cs);
-        const auto now = steady::now();
-        for (const auto& c : cs) {
-            commands_.push_back({c, now});
-        }
-    }
-
-private:
-    dds::topic<harbour_msg_ShipCommand> t_command_;
-    dds::reader<harbour_msg_ShipCommand> r_command_;
-    dds::read_condition c_command_;
-    std::vector<stamped_command> commands_;
 };
 
 double seconds_since(steady::time_point t)

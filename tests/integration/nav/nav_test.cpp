@@ -4,7 +4,6 @@
 // reader, local frame or estimator); a TCP feed that falls silent in a run must cost the pose
 // within stale-after + 1/rate and have harbour-controller answer rpm 0, and be one lost/back pair.
 
-#include "cli_harness.hpp"
 #include "constant_model.hpp"
 #include "gps_tools.hpp"
 #include "harbour/ann/features.hpp"
@@ -13,6 +12,7 @@
 #include "harbour/nav/measurement.hpp"
 #include "harbour/nmea/writer.hpp"
 #include "harbour/nmea_out/nmea_out.hpp"
+#include "recording_harness.hpp"
 #include "test_process.hpp"
 
 #include <gtest/gtest.h>
@@ -239,23 +239,12 @@ std::optional<std::pair<double, double>> golden_last_fix(const std::string& path
 // --- the DDS side -------------------------------------------------------------------------------
 
 // The run client's side plus ShipCommand, with the arrival time of every state and command.
-class harness : public harbour::test::cli_harness {
+class harness : public harbour::test::recording_harness {
 public:
     explicit harness(int domain)
-        : cli_harness(domain, 20ms)
-        , t_command_(participant())
-        , r_command_(participant(), t_command_, dds::qos::state_stream())
-        , c_command_(r_command_)
+        : recording_harness(domain)
     {
-        watch(c_command_, 3);
     }
-
-    struct stamped_command {
-        harbour_msg_ShipCommand c;
-        steady::time_point at;
-    };
-    const std::vector<stamped_command>& commands() const { return commands_; }
-    const std::vector<steady::time_point>& state_times() const { return state_times_; }
 
     // The newest state with the GEO bit.
     std::optional<harbour_msg_ShipState> last_geo() const
@@ -267,26 +256,6 @@ public:
         }
         return std::nullopt;
     }
-
-protected:
-    void drain() override
-    {
-        cli_harness::drain();
-        const auto now = steady::now();
-        state_times_.resize(all_states().size(), now);
-        std::vector<harbour_msg_ShipCommand> cs;
-        r_command_.take(cs);
-        for (const auto& c : cs) {
-            commands_.push_back({c, now});
-        }
-    }
-
-private:
-    dds::topic<harbour_msg_ShipCommand> t_command_;
-    dds::reader<harbour_msg_ShipCommand> r_command_;
-    dds::read_condition c_command_;
-    std::vector<stamped_command> commands_;
-    std::vector<steady::time_point> state_times_;
 };
 
 bool near_fix(const harbour_msg_ShipState& s, const std::pair<double, double>& f, double tol_deg)

@@ -19,12 +19,6 @@ domain=63
 source "$(dirname "$0")/../common/script_checks.sh"
 cleanup() { stop_processes; }
 trap cleanup EXIT
-bg() { # LOG PROGRAM ARGS...: in the background, $! the program itself
-  local log=$1
-  shift
-  (exec "$@" >"$log" 2>&1) &
-  pids+=($!)
-}
 mkdir -p "$work"
 cd "$work" || exit 1
 h="$bin/harbour"
