@@ -207,7 +207,22 @@ struct logger_node::impl {
                 "ignored {} with run_id {} step {} (not part of a run)", what, run_id, step);
             return false;
         }
+        heard(vessel, run_id);
         return true;
+    }
+
+    // A sample of an ended run still undecided: its patience starts again. A logger that falls
+    // behind (a loaded machine, nice 10) still holds the run's last samples in its readers and the
+    // writers' histories well after the terminal event; they are late, not lost.
+    void heard(std::string_view vessel, std::uint32_t run_id)
+    {
+        if (undecided.empty()) {
+            return;
+        }
+        if (auto it = undecided.find(run_id_key{std::string(vessel), std::int64_t{run_id}});
+            it != undecided.end()) {
+            it->second = clock::now();
+        }
     }
 
     void take_controls()
@@ -266,6 +281,9 @@ struct logger_node::impl {
         }
         const std::string vessel
             = truth ? logstore::truth_vessel(std::string(wire_vessel)) : std::string(wire_vessel);
+        if (s.run_id != 0) {
+            heard(vessel, s.run_id);
+        }
         const auto nav = nav_of(s);
         if (s.run_id == 0) {
             // A feed outside any run (harbour-nav with nobody driving runs): the session's live

@@ -262,6 +262,43 @@ TEST_F(logger_test, records_everything_reports_gaps_and_flushes_on_sigterm)
     EXPECT_EQ(log.steps("boat1", live.run_id).size(), 1u);
 }
 
+// A logger that falls behind gets a run's last samples well after its terminal event: late, not
+// lost. Each sample of an ended run starts its patience (2 s) again, so a run whose samples keep
+// coming for 3 s after its end is judged complete, not incomplete at 2 s.
+TEST_F(logger_test, samples_still_coming_after_the_end_keep_the_run_undecided)
+{
+    const auto db = (dir_ / "log.db").string();
+    logger_process logger({"--domain", "41", "--vessel", "boat1", "--db", db});
+    publisher pub(41);
+    ASSERT_TRUE(pub.wait_for_logger(15s)) << logger.output();
+    pub.start("boat1", 3, 0.0);
+    pub.settle_control();
+    for (long long k = 0; k < 4; ++k) {
+        pub.state("boat1", 3, k);
+        pub.command("boat1", 3, k);
+    }
+    pub.event("boat1", 3, harbour_msg_EVENT_TIMEOUT, 8, "plant");
+    for (long long k = 4; k <= 8; ++k) {
+        std::this_thread::sleep_for(750ms); // the last at 3.75 s, well past the patience
+        pub.state("boat1", 3, k);
+        if (k < 8) {
+            pub.command("boat1", 3, k);
+        }
+    }
+    pub.flush();
+    std::this_thread::sleep_for(300ms);
+    logger.proc().signal(SIGTERM);
+    const auto st = logger.proc().wait_for(10s);
+    ASSERT_TRUE(st.has_value());
+    EXPECT_TRUE(st->success()) << st->describe();
+    const ls::reader log(db);
+    const auto r = log.run(3);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(log.steps(3).size(), 9u);
+    EXPECT_TRUE(r->complete.value_or(false)) << logger.output();
+    EXPECT_EQ(logger.output().find("INCOMPLETE"), std::string::npos) << logger.output();
+}
+
 TEST_F(logger_test, live_feeds_truth_and_real_time_runs_fed_by_the_nav_are_logged_and_judged)
 {
     const auto db = (dir_ / "log.db").string();

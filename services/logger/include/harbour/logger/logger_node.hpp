@@ -3,7 +3,8 @@
 // (libs/logstore, docs/logging.md). Loses nothing it receives: batched commits every 100 ms, at
 // every verdict and at shutdown. Gaps in a run's step sequence are reported (spdlog warning) and
 // counted in runs.gaps. Once a run has ended it gives its verdict: as soon as every sample the
-// run must have is logged, or `verdict_patience` after its terminal event with what is missing, it
+// run must have is logged, or `verdict_patience` after its terminal event or its last sample
+// since, whichever is later, with what is missing, it
 // records runs.complete and publishes RunEvent LOGGED (reason "complete", or what is missing), so
 // that whoever drives the runs knows the run is on disk, whole or not. It announces its Presence
 // (role logger): a plant told to wait for a logger starts a run only when it hears everything.
