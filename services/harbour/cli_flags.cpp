@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <system_error>
+#include <unistd.h>
 
 namespace harbour::cli {
 
@@ -111,6 +113,25 @@ std::string read_security_flag(const cxxopts::ParseResult& r)
     const std::string dir = std::filesystem::absolute(given).string();
     security::cyclone_fragment(dir, "operator"); // throws naming what is wrong
     return dir;
+}
+
+scratch_log::scratch_log(std::string given, const std::string& command)
+    : path_(std::move(given))
+{
+    if (path_.empty()) {
+        tmp_dir_ = std::filesystem::temp_directory_path()
+            / ("harbour-" + command + "-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(tmp_dir_);
+        path_ = (tmp_dir_ / (command + ".db")).string();
+    }
+}
+
+scratch_log::~scratch_log()
+{
+    std::error_code ec;
+    if (!tmp_dir_.empty()) {
+        std::filesystem::remove_all(tmp_dir_, ec);
+    }
 }
 
 } // namespace harbour::cli

@@ -4,6 +4,7 @@
 #include <cxxopts.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,5 +44,20 @@ using output_file = std::unique_ptr<std::FILE, file_closer>;
 output_file open_output(const std::string& path, const std::string& flag);
 // Flushes `out` and throws std::runtime_error naming `path` if any write to it failed.
 void finish_output(std::FILE* out, const std::string& path);
+
+// The log a command writes its runs to: `given`, or (empty) a file in a temporary directory of its
+// own, removed with this object.
+class scratch_log {
+public:
+    scratch_log(std::string given, const std::string& command);
+    ~scratch_log();
+    scratch_log(const scratch_log&) = delete;
+    scratch_log& operator=(const scratch_log&) = delete;
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+    std::filesystem::path tmp_dir_;
+};
 
 } // namespace harbour::cli

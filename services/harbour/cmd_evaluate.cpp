@@ -304,23 +304,8 @@ int run_evaluate(int argc, char** argv)
     const auto runs
         = cli::draw_runs(o.sc, cli::draw_request{o.condition, o.count, o.start_seed, o.berth_seed});
 
-    std::string db = o.db;
-    fs::path tmp_dir;
-    if (db.empty()) {
-        tmp_dir = fs::temp_directory_path() / ("harbour-evaluate-" + std::to_string(::getpid()));
-        fs::create_directories(tmp_dir);
-        db = (tmp_dir / "evaluate.db").string();
-    }
-    struct tmp_cleanup {
-        fs::path dir;
-        ~tmp_cleanup()
-        {
-            std::error_code ec;
-            if (!dir.empty()) {
-                fs::remove_all(dir, ec);
-            }
-        }
-    } cleanup{tmp_dir};
+    const cli::scratch_log scratch(o.db, "evaluate");
+    const std::string& db = scratch.path();
 
     cli::batch_settings bs;
     bs.run_seed = o.start_seed;

@@ -286,23 +286,8 @@ int run_predict(int argc, char** argv)
         warn_outside_training(m, o);
     }
 
-    std::string db = o.db;
-    fs::path tmp_dir;
-    if (db.empty()) {
-        tmp_dir = fs::temp_directory_path() / ("harbour-predict-" + std::to_string(::getpid()));
-        fs::create_directories(tmp_dir);
-        db = (tmp_dir / "predict.db").string();
-    }
-    struct tmp_cleanup {
-        fs::path dir;
-        ~tmp_cleanup()
-        {
-            std::error_code ec;
-            if (!dir.empty()) {
-                fs::remove_all(dir, ec);
-            }
-        }
-    } cleanup{tmp_dir};
+    const harbour::cli::scratch_log scratch(o.db, "predict");
+    const std::string& db = scratch.path();
 
     harbour::cli::run_spec spec;
     spec.run_id = harbour::cli::next_run_id(db);
