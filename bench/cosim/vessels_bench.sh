@@ -24,7 +24,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 echo "vessels_bench: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), $runs random starts per K"
 printf '%4s %8s %10s %10s %12s %9s %9s\n' K wall_s runs/s steps/s complete docked exit
-domain=150
+domain=205
 for k in "${ks[@]}"; do
   db=$tmp/k$k.db
   t0=$(date +%s.%N)

@@ -45,7 +45,7 @@ check "the image runs as its non-root user" "$([[ $got == harbour ]] && echo 1 |
 # The package alone drives a run through real processes in the image: DDS on the host network,
 # a domain of its own.
 set +e
-in_image harbour campaign --conditions calm --headings 0 --db runs.db --domain 150 --quiet \
+in_image harbour campaign --conditions calm --headings 0 --db runs.db --domain 204 --quiet \
   >"$work/campaign.log" 2>&1
 rc=$?
 set -e
@@ -57,7 +57,7 @@ check "a campaign docks in the image" "$([[ $rc == 0 && $got == "1 of 1 docked"*
 if [[ ${HARBOUR_CONTAINER_FULL:-0} == 1 ]]; then
   start=$(date +%s)
   set +e
-  in_image bash -c 'harbour demo --out demo --grid-epochs 0 --domain 150 && test -s demo/report/index.html' \
+  in_image bash -c 'harbour demo --out demo --grid-epochs 0 --domain 204 && test -s demo/report/index.html' \
     >"$work/demo.log" 2>&1
   rc=$?
   set -e

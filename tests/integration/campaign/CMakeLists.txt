@@ -1,5 +1,5 @@
 # `harbour campaign` and the logger with real plant, pilot and logger processes on loopback,
-# domains 80–89 (each test its own). Children are reaped by libs/launch even when a test fails.
+# domains 80–88 and 90 (each test its own). Children are reaped by libs/launch even when a test fails.
 set(campaign_bins harbour harbour-logger harbour-plant harbour-pilot)
 
 harbour_add_test(campaign_test SOURCES campaign_test.cpp

@@ -187,7 +187,7 @@ TEST_F(campaign_test, a_pilot_killed_mid_run_is_reported_aborted_without_a_hang)
     EXPECT_NE(out.find("ABORTED"), std::string::npos) << out;
     EXPECT_NE(out.find("pilot"), std::string::npos) << out;
     EXPECT_NE(out.find("campaign stopped early"), std::string::npos) << out;
-    EXPECT_LT(after_s, 15.0);
+    EXPECT_LT(after_s, 15.0) << out;
 
     // The log holds the aborted run with the plant's reason, and the runs before it intact.
     const ls::reader log(db);

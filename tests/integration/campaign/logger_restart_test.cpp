@@ -1,7 +1,7 @@
 // Kill (SIGKILL) and restart the logger between runs: every committed run stays intact
 // (PRAGMA integrity_check ok, step sequences complete, outcomes kept), the restarted logger
 // appends to the same file, and the re-delivered TRANSIENT_LOCAL RunControl and RunEvent history
-// changes nothing. Real plant, pilot and logger processes on loopback, domain 85; this test plays
+// changes nothing. Real plant, pilot and logger processes on loopback, domain 90; this test plays
 // the CLI's part of the run protocol itself, so it can act between runs.
 
 #include "complete_runs.hpp"
@@ -29,7 +29,7 @@ using steady = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int domain = 85;
+constexpr int domain = 90;
 const std::string bin_dir = HARBOUR_BIN_DIR;
 
 std::unique_ptr<hl::process> start(const std::string& name, std::vector<std::string> args)

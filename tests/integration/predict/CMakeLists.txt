@@ -1,6 +1,7 @@
 # `harbour predict` as a user runs it: the real binary (which starts and reaps plant, controller
 # and logger itself) on a model trained by `harbour train` from a `harbour campaign` log.
-# Domains 82–89 (the navigation feed 82–85), (campaign 86, docking 87, far target 88, --db 89). The campaign + model are built
+# Domains 212–219 (campaign 212, docking 213, the navigation feed 214–217, far target 218, --db
+# 219) and 89 for the refusals, which never join. The campaign + model are built
 # once into this build directory (a file lock serialises the ctest processes that share them).
 harbour_add_test(predict_cli_test SOURCES predict_cli_test.cpp
   DEPS harbour::test_common nlohmann_json::nlohmann_json

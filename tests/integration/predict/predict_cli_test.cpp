@@ -81,7 +81,7 @@ protected:
             fs::remove(model, ec);
             fs::remove(dir / "stamp", ec);
             const auto c = harbour({"campaign", "--conditions", "calm", "--headings", "-60:60:30",
-                                       "--db", db.string(), "--quiet", "--domain", "86"},
+                                       "--db", db.string(), "--quiet", "--domain", "212"},
                 240);
             ASSERT_EQ(c.status, 0) << describe(c);
             const auto t
@@ -111,7 +111,7 @@ protected:
 TEST_F(predict_cli, docks_from_an_unseen_heading)
 {
     const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,15", "--json",
-        "--quiet", "--domain", "87"});
+        "--quiet", "--domain", "213"});
     ASSERT_EQ(r.status, 0) << describe(r);
     const auto out = lines(r.out);
     ASSERT_EQ(out.size(), 1u) << r.out;
@@ -170,10 +170,10 @@ nlohmann::json last_json(const cli_result& r)
 TEST_F(predict_cli, docks_table_4_calm_through_the_nmea_feed)
 {
     const auto plant = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3",
-        "--json", "--quiet", "--domain", "84"});
+        "--json", "--quiet", "--domain", "214"});
     ASSERT_EQ(plant.status, 0) << describe(plant);
     const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3", "--feed",
-                               "nmea", "--warp", "4", "--json", "--quiet", "--domain", "85"},
+                               "nmea", "--warp", "4", "--json", "--quiet", "--domain", "215"},
         150);
     ASSERT_EQ(r.status, 0) << describe(r);
     expect_docks_through_the_feed(last_json(r), last_json(plant));
@@ -182,10 +182,10 @@ TEST_F(predict_cli, docks_table_4_calm_through_the_nmea_feed)
 TEST_F(predict_cli, docks_table_4_calm_through_gpsd)
 {
     const auto plant = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3",
-        "--json", "--quiet", "--domain", "83"});
+        "--json", "--quiet", "--domain", "216"});
     ASSERT_EQ(plant.status, 0) << describe(plant);
     const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,23.3", "--feed",
-                               "nmea", "--gpsd", "--json", "--quiet", "--domain", "82"},
+                               "nmea", "--gpsd", "--json", "--quiet", "--domain", "217"},
         280);
     ASSERT_EQ(r.status, 0) << describe(r);
     expect_docks_through_the_feed(last_json(r), last_json(plant));
@@ -233,7 +233,7 @@ TEST_F(predict_cli, nan_initial_state_is_one_line_naming_the_flag)
 TEST_F(predict_cli, target_outside_training_region_warns_and_does_not_dock)
 {
     const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,15", "--target",
-        "300,-80,90", "--time-limit", "20", "--json", "--quiet", "--domain", "88"});
+        "300,-80,90", "--time-limit", "20", "--json", "--quiet", "--domain", "218"});
     EXPECT_EQ(r.status, 1) << describe(r);
     EXPECT_THAT(r.err, HasSubstr("training region"));
     EXPECT_THAT(r.err, HasSubstr("warning"));
@@ -271,7 +271,7 @@ TEST_F(predict_cli, db_keeps_the_run_with_commander_controller)
     std::error_code ec;
     fs::remove(log, ec);
     const auto r = harbour({"predict", "--model", model.string(), "--initial", "0,0,15", "--db",
-        log.string(), "--json", "--quiet", "--domain", "89"});
+        log.string(), "--json", "--quiet", "--domain", "219"});
     ASSERT_EQ(r.status, 0) << describe(r);
     const auto j = nlohmann::json::parse(lines(r.out).at(0));
     EXPECT_EQ(j.at("db").get<std::string>(), fs::absolute(log).string());

@@ -1,7 +1,7 @@
 // `harbour train` as a user runs it: the real binary on a log written by the real logstore
 // writer. Checks the model file, the report, the grid and its thread-count independence, that
 // every bad input is one line on stderr with exit status 2, and --publish (a test-side controller
-// on loopback, domains 61–63).
+// on loopback, domains 60–62).
 
 #include "cli_run.hpp"
 #include "harbour/ann/model.hpp"
@@ -404,14 +404,14 @@ TEST_F(TrainCli, publish_sends_the_model_file_as_a_model_update)
 TEST_F(TrainCli, publish_to_a_controller_that_keeps_its_model_names_it)
 {
     write_log(path("log.db"), 3, 60);
-    fake_controller controller(63, "ctl-b", "boat1", false, "old", 3);
+    fake_controller controller(60, "ctl-b", "boat1", false, "old", 3);
     const auto r = run({"train", "--db", path("log.db").string(), "--condition", "calm", "--epochs",
         "2", "--layers", "1", "--width", "3", "--out", path("m.json").string(), "--publish",
-        "--domain", "63", "--model-version", "7", "--publish-wait", "3", "--quiet"});
+        "--domain", "60", "--model-version", "7", "--publish-wait", "3", "--quiet"});
     EXPECT_EQ(r.status, 1);
     EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
     EXPECT_THAT(r.err,
-        HasSubstr("ModelUpdate 'm' v7 for boat1 matched on domain 63 but was not "
+        HasSubstr("ModelUpdate 'm' v7 for boat1 matched on domain 60 but was not "
                   "taken within 3s: controller 'ctl-b' (vessel 'boat1') has 'old' "
                   "v3"));
     EXPECT_THAT(r.err, HasSubstr("the model file " + path("m.json").string() + " is written"));
