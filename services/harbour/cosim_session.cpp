@@ -408,6 +408,12 @@ cosim_session::cosim_session(session_options options)
     // The navigation path: the plant's sentences on a loopback TCP port, gpsd (if asked) on
     // another, both datums from one harbour file.
     std::vector<std::string> plant_extra = {"--wait-for", "logger"};
+    if (o.shadow_pilot) {
+        // A shadow labels every state from a run's first: state 0 waits until its ShipState
+        // reader is matched too, beside the commander's, the logger's and the wave provider's.
+        plant_extra.insert(
+            plant_extra.end(), {"--min-state-readers", std::to_string(o.with_waves ? 4 : 3)});
+    }
     std::string nmea_url, harbour_file;
     int gpsd_port = 0;
     if (nmea) {

@@ -65,9 +65,14 @@ commander_side::vessel_memory& commander_side::memory(std::string_view id)
     return *vessels_.back();
 }
 
-bool commander_side::goal_for(const vessel_memory& v, std::uint32_t run_id) const
+const guidance::docking_goal* commander_side::goal_for(const vessel_memory& v, std::uint32_t run_id)
 {
-    return v.have_goal && (v.goal.run_id == run_id || v.goal.run_id == 0);
+    for (auto it = v.goals.rbegin(); it != v.goals.rend(); ++it) {
+        if (it->run_id == run_id || it->run_id == 0) {
+            return &it->goal;
+        }
+    }
+    return nullptr;
 }
 
 void commander_side::publish_command(
@@ -178,7 +183,7 @@ bool commander_side::check(vessel_memory& v, const arrived_state& a, actions& ou
     if (!pose) {
         return hold(v, a, why, out);
     }
-    const auto& g = v.goal.goal;
+    const auto& g = *goal_for(v, s.run_id);
     if (!finite_goal(g)) {
         fault(v, s, "invalid DockingGoal (non-finite target or negative tolerance)", out);
         return false;
@@ -215,7 +220,7 @@ void commander_side::answer(vessel_memory& v, const arrived_state& a, actions& o
     info.velocity_valid = (s.valid & valid_velocity) != 0;
     dynamics::command c;
     try {
-        c = policy_->command_at(info, s.s, v.goal.goal);
+        c = policy_->command_at(info, s.s, *goal_for(v, s.run_id));
     } catch (const common::domain_error& e) {
         publish_command(v, s, dynamics::command{0.0, 0.0}, out);
         fault(v, s, e.what(), out);
@@ -272,11 +277,16 @@ bool commander_side::take_one(const arrived_state& a, actions& out)
         policy_->on_run_start(v.id, s.run_id);
     }
     if (!goal_for(v, s.run_id)) {
-        // The goal and the first state travel on different topics; keep the newest state and
-        // answer it when the goal arrives.
+        // The goal and the first state travel on different topics; keep the newest state (a
+        // shadow: every state, each needs its label) and answer it when the goal arrives.
         ++counters_.waited_for_goal;
-        v.pending = a;
-        v.have_pending = true;
+        if (!v.pending.empty()
+            && (!settings_.answer_every_state || v.pending.front().state.run_id != s.run_id)) {
+            v.pending.clear();
+        } else if (v.pending.size() >= max_pending) {
+            v.pending.erase(v.pending.begin());
+        }
+        v.pending.push_back(a);
         return false;
     }
     return check(v, a, out);
@@ -318,13 +328,22 @@ void commander_side::on_goal(const goal_sample& g, actions& out)
         return;
     }
     vessel_memory& v = memory(g.vessel);
-    v.goal = g;
-    v.have_goal = true;
-    if (v.have_pending && goal_for(v, v.pending.state.run_id)
-        && v.done.count(v.pending.state.run_id) == 0) {
-        v.have_pending = false;
-        if (check(v, v.pending, out)) {
-            answer(v, v.pending, out);
+    // A goal sent again for its run replaces the one held; at most four runs are remembered.
+    std::erase_if(v.goals, [&](const goal_sample& h) { return h.run_id == g.run_id; });
+    v.goals.push_back(g);
+    if (v.goals.size() > 4) {
+        v.goals.erase(v.goals.begin());
+    }
+    if (!v.pending.empty() && goal_for(v, v.pending.front().state.run_id) != nullptr) {
+        const auto waiting = std::move(v.pending);
+        v.pending.clear();
+        for (const auto& a : waiting) {
+            if (v.done.count(a.state.run_id) != 0) {
+                break; // docked or faulted at an earlier one
+            }
+            if (check(v, a, out)) {
+                answer(v, a, out);
+            }
         }
     }
 }

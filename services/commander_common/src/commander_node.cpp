@@ -215,6 +215,17 @@ void commander_node::run()
         m.opt.listener_dispatch ? "listener" : "waitset");
     m.presence.start();
     m.n.run();
+    if (m.opt.shadow) {
+        // A shadow lags behind the run it labels (no step waits for it): the states already in
+        // its reader when the signal came are labelled before it goes, and the labels sent.
+        auto lock = m.n.lock();
+        m.take_controls();
+        m.take_goals();
+        m.take_states();
+        if (!m.n.drain(lock, std::chrono::seconds(2))) {
+            spdlog::warn("{}: labels not all sent within 2 s of the signal", m.opt.name);
+        }
+    }
     spdlog::info("{}", summary());
 }
 

@@ -633,10 +633,16 @@ TEST(controller, each_vessel_is_steered_by_its_own_model)
                 [&](const auto& kc) { return kc.second.front().rpm == rpm; });
         };
     };
+    // The newest step any vessel reached, by its states or by the answers to them: the harness
+    // may have taken a vessel's answers further than its states, and a wait measured from the
+    // states alone would already be over.
     const auto latest_step = [&] {
         long long k = 0;
         for (const auto& v : vessels) {
             k = std::max(k, h.last_state_step(1, v));
+            if (const auto c = h.commands(1, v); !c.empty()) {
+                k = std::max(k, c.rbegin()->first);
+            }
         }
         return k;
     };

@@ -192,21 +192,12 @@ TEST_F(improve_cli, a_round_labels_every_state_the_network_answered)
         "SELECT COUNT(*) FROM commands c JOIN shadow_commands h USING (vessel_id, run_id, step) "
         "JOIN "
             + net + " n USING (vessel_id, run_id) WHERE c.source = 'ANN' AND h.source = 'PILOT'");
-    // Answered states without a label: at most a run's last one, the state it docked at, when
-    // the next run's DockingGoal reaches the shadow before that state does (the shadow keeps one
-    // goal per vessel, and no step waits for it).
-    const auto unlabelled_not_last = count(log,
-        "SELECT COUNT(*) FROM commands c JOIN " + net
-            + " n USING (vessel_id, run_id) WHERE c.source = 'ANN' AND NOT EXISTS (SELECT 1 FROM "
-              "shadow_commands h WHERE h.vessel_id = c.vessel_id AND h.run_id = c.run_id AND "
-              "h.step = c.step AND h.source = 'PILOT') AND c.step < (SELECT MAX(step) FROM "
-              "commands m WHERE m.vessel_id = c.vessel_id AND m.run_id = c.run_id)");
     EXPECT_EQ(count(log, "SELECT COUNT(*) FROM runs WHERE commander = 'controller'"), 4);
     EXPECT_GT(answered, 1000); // a run takes at least ~100 s at 0.1 s steps
-    EXPECT_EQ(unlabelled_not_last, 0);
-    EXPECT_LE(labels, answered);
-    EXPECT_GE(labels, answered - 4);
-    EXPECT_EQ(matched, labels); // every label is at a state the network answered
+    // Every answered state has its label, the one a run docked at too (the next run's goal may
+    // reach the shadow before it), and every label is at a state the network answered.
+    EXPECT_EQ(labels, answered);
+    EXPECT_EQ(matched, labels);
     // The demonstrations have no shadow, and their commands stay the pilot's.
     EXPECT_EQ(count(log,
                   "SELECT COUNT(*) FROM shadow_commands h JOIN runs r USING (vessel_id, "

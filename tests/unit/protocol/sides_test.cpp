@@ -117,6 +117,39 @@ TEST_F(commander_fixture, a_state_before_its_goal_waits_and_other_commanders_run
     EXPECT_EQ(commands().size(), 1u);
 }
 
+TEST_F(commander_fixture, a_runs_last_states_keep_its_goal_when_the_next_goal_came_first)
+{
+    // A shadow commander, which no step waits for: run 2's goal (another berth) reaches it
+    // before run 1's last states. Those are still answered, and judged, with run 1's goal.
+    hp::commander_settings shadow;
+    shadow.answer_every_state = true;
+    hp::commander_side side_2{shadow, &policy};
+    harbour::guidance::docking_goal far;
+    far.x_m = 10.0;
+    far.y_m = 10.0;
+    side_2.on_goal(hp::goal_sample{"boat1", 1, {}}, out);
+    std::vector<hp::arrived_state> first{{state_at(1, 0), 0.0}};
+    side_2.on_states(first, out);
+    side_2.on_goal(hp::goal_sample{"boat1", 2, far}, out);
+    std::vector<hp::arrived_state> rest{{state_at(1, 1), 0.0},
+        {state_at(1, 2, 75.0, 35.0, 15.0 * deg), 0.0},
+        {state_at(2, 0, 10.0, 10.0, 15.0 * deg), 0.0}};
+    side_2.on_states(rest, out);
+    const auto c = commands();
+    ASSERT_EQ(c.size(), 4u);
+    EXPECT_EQ(c[1].run_id, 1u);
+    EXPECT_EQ(c[1].step, 1);
+    EXPECT_DOUBLE_EQ(c[1].c.rpm, 500.0);
+    // Run 1 docks at its own berth, run 2 at the other one.
+    ASSERT_EQ(events().size(), 2u);
+    EXPECT_EQ(events()[0].run_id, 1u);
+    EXPECT_EQ(events()[0].kind, hp::event_kind::docked);
+    EXPECT_EQ(events()[0].step, 2);
+    EXPECT_EQ(events()[1].run_id, 2u);
+    EXPECT_EQ(events()[1].kind, hp::event_kind::docked);
+    EXPECT_EQ(side_2.counters().waited_for_goal, 0u);
+}
+
 TEST_F(commander_fixture, policy_failure_and_bad_inputs_fault_with_rpm_0)
 {
     side.on_goal(hp::goal_sample{"boat1", 0, {}}, out);

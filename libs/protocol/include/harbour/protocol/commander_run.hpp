@@ -139,11 +139,14 @@ public:
 private:
     struct vessel_memory {
         std::string id;
-        bool have_goal = false;
-        goal_sample goal{};
+        // The newest goals, newest last, a few runs deep: the next run's goal may arrive before
+        // the last states of the run before it (a shadow, which no step waits for, still has
+        // them to answer).
+        std::vector<goal_sample> goals;
         std::uint32_t current_run = 0;
-        bool have_pending = false; // a state to answer once its goal is known
-        arrived_state pending{};
+        // States of one run to answer once its goal is known: the newest, or with
+        // answer_every_state all of them (at most max_pending, the oldest dropped first).
+        std::vector<arrived_state> pending;
         // The last answer given, re-sent when the same state comes again.
         bool answered = false;
         std::uint32_t answered_run = 0;
@@ -161,7 +164,8 @@ private:
         return settings_.vessel.empty() || settings_.vessel == id;
     }
     vessel_memory& memory(std::string_view id);
-    bool goal_for(const vessel_memory& v, std::uint32_t run_id) const;
+    // The goal of run `run_id` (or one for any run, run id 0); null if none is known.
+    static const guidance::docking_goal* goal_for(const vessel_memory& v, std::uint32_t run_id);
     void publish_command(
         vessel_memory& v, const state_sample& s, const dynamics::command& c, actions& out);
     void publish_event(
@@ -174,6 +178,8 @@ private:
     void answer(vessel_memory& v, const arrived_state& a, actions& out);
     // Returns true if the state still needs a policy answer.
     bool take_one(const arrived_state& a, actions& out);
+
+    static constexpr std::size_t max_pending = 10000;
 
     commander_settings settings_;
     policy* policy_;
