@@ -5,8 +5,7 @@ file(GLOB harbour_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_
 # Pieces several subcommands share (the co-simulation session, flag handling, drawn batches of
 # runs flown and summarised).
 list(APPEND harbour_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cosim_session.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/cli_flags.cpp ${CMAKE_CURRENT_SOURCE_DIR}/evaluation.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/training.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli_flags.cpp ${CMAKE_CURRENT_SOURCE_DIR}/evaluation.cpp)
 # Each subcommand declares what it links in cmd_<name>.cmake beside its source.
 set(HARBOUR_CLI_DEPS harbour::common harbour::security cxxopts::cxxopts)
 file(GLOB harbour_cli_dep_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cmake)

@@ -22,7 +22,7 @@
 #include "harbour/logstore/reader.hpp"
 #include "harbour/logstore/records.hpp"
 #include "harbour/scenario/scenario.hpp"
-#include "training.hpp"
+#include "harbour/trainer/training.hpp"
 
 #include <cxxopts.hpp>
 #include <nlohmann/json.hpp>
@@ -66,7 +66,7 @@ struct improve_options {
     std::string db; // absolute
     std::string out;
     ann::feature_set features = ann::feature_set::paper;
-    cli::fit_request fit;
+    harbour::trainer::fit_request fit;
     int vessels = 4;
     int domain = -1;
     std::string config;
@@ -411,7 +411,8 @@ int run_improve(int argc, char** argv)
 
         // Retrain on everything the pilot labelled so far.
         const ds::samples s = ds::load(o.db, sel, o.features);
-        const cli::fit_outcome fit = cli::fit_one(s, sel, o.fit, o.command_line);
+        const harbour::trainer::fit_outcome fit
+            = harbour::trainer::fit_one(s, sel, o.fit, o.command_line);
         ann::model m = fit.model;
         m.provenance["improve"] = json{{"round", k}, {"rounds", o.rounds}, {"from_model", o.model},
             {"flown_model", model_path}, {"start_seed", seed},

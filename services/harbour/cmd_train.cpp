@@ -24,7 +24,7 @@
 #include "harbour/node/presence.hpp"
 #include "harbour/protocol/peers.hpp"
 #include "harbour/security/security.hpp"
-#include "training.hpp"
+#include "harbour/trainer/training.hpp"
 
 #include <cxxopts.hpp>
 
@@ -53,11 +53,11 @@ namespace ann = harbour::ann;
 namespace ds = harbour::dataset;
 using harbour::common::input_error;
 using json = nlohmann::json;
-using harbour::cli::evaluation_json;
-using harbour::cli::make_model;
-using harbour::cli::metrics_json;
-using harbour::cli::physical_test_mse;
-using harbour::cli::utc_now;
+using harbour::trainer::evaluation_json;
+using harbour::trainer::make_model;
+using harbour::trainer::metrics_json;
+using harbour::trainer::physical_test_mse;
+using harbour::trainer::utc_now;
 
 struct train_config {
     std::string db;

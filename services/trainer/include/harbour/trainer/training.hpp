@@ -12,7 +12,7 @@
 #include <functional>
 #include <string>
 
-namespace harbour::cli {
+namespace harbour::trainer {
 
 // Hyper-parameters of one training, as `harbour train` takes them.
 struct fit_request {
@@ -51,4 +51,4 @@ ann::model make_model(const ann::train_options& t, const dataset::samples& s,
 // numbers.
 nlohmann::json metrics_json(const ann::evaluation& e);
 
-} // namespace harbour::cli
+} // namespace harbour::trainer

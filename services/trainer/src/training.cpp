@@ -1,6 +1,6 @@
 // One network trained on a log's samples and made into a model file (training.hpp).
 
-#include "training.hpp"
+#include "harbour/trainer/training.hpp"
 
 #include "harbour/ann/isa.hpp"
 #include "harbour/common/error.hpp"
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <ctime>
 
-namespace harbour::cli {
+namespace harbour::trainer {
 
 using json = nlohmann::json;
 
@@ -118,4 +118,4 @@ fit_outcome fit_one(const dataset::samples& s, const dataset::selection& sel, co
     return out;
 }
 
-} // namespace harbour::cli
+} // namespace harbour::trainer
