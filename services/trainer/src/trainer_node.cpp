@@ -263,6 +263,7 @@ struct trainer_node::impl {
         previous = std::make_shared<const ann::model>(std::move(r.model));
         previous_version = v;
         publish(*previous, v);
+        ++counters.published;
         presence.set_model(opt.model_id, static_cast<std::uint32_t>(v));
         spdlog::info("'{}' v{}: {} runs, {} samples, score {:.5f} against {}: published for {} "
                      "({})",
@@ -281,7 +282,6 @@ struct trainer_node::impl {
         msg.test_mse = m.metrics.value("test_mse", std::numeric_limits<double>::quiet_NaN());
         msg.model_json = const_cast<char*>(text.c_str()); // not owned: written before it goes
         w_model.write(msg);
-        ++counters.published;
     }
 };
 
@@ -304,9 +304,9 @@ void trainer_node::run()
                 + " runs logged complete in"
                              : std::string("trains on"),
         m.opt.request.db, m.opt.out_dir);
+    m.presence.start();
     {
         auto lock = m.n.lock();
-        m.presence.start();
         if (m.previous) {
             // For controllers that start after us: the model they should fly (one that has it
             // already ignores the same id and version).

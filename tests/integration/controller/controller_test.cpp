@@ -9,7 +9,10 @@
 #include "harbour/ann/model.hpp"
 #include "harbour/dataset/dataset.hpp"
 #include "harbour/dds/dds.hpp"
+#include "harbour/dynamics/ship.hpp"
+#include "harbour/logstore/models.hpp"
 #include "harbour/logstore/reader.hpp"
+#include "harbour/logstore/writer.hpp"
 #include "test_process.hpp"
 
 #include <gtest/gtest.h>
@@ -763,4 +766,260 @@ TEST(controller, bad_model_or_flag_exits_2_with_one_clear_line)
             EXPECT_NE(out.find(file), std::string::npos) << "the file is not named: " << out;
         }
     }
+}
+
+namespace {
+
+// A log of `runs` pilot runs in calm water whose commands are a smooth function of the pose
+// (rudder = 0.02·y − 0.1·ψ, rpm = 600 − 4·x), for harbour-trainer to learn from.
+void write_demonstrations(const std::string& db, int runs)
+{
+    namespace ls = harbour::logstore;
+    for (const char* suffix : {"", "-wal", "-shm"}) {
+        std::filesystem::remove(db + suffix);
+    }
+    ls::writer w(db);
+    for (int id = 1; id <= runs; ++id) {
+        const double psi0 = -1.0 + 2.0 * id / (runs + 1);
+        ls::run_info r;
+        r.run_id = id;
+        r.vessel_id = vessel;
+        r.condition = "calm";
+        r.psi0 = psi0;
+        r.commander = "pilot";
+        r.mode = "lockstep";
+        w.begin_run(r);
+        w.set_goal(id, vessel, 75.0, 35.0, 15.0 * deg, 0.05);
+        const int steps = 100;
+        for (int k = 0; k <= steps; ++k) {
+            ls::state_row st;
+            st.run_id = id;
+            st.step = k;
+            st.t = 0.1 * k;
+            st.x = 0.5 * k * std::cos(psi0);
+            st.y = 0.5 * k * std::sin(psi0);
+            st.psi = psi0;
+            st.u = 2.0;
+            w.add_state(st, vessel);
+            if (k < steps) {
+                ls::command_row c;
+                c.run_id = id;
+                c.step = k;
+                c.t = st.t;
+                c.rudder = 0.02 * st.y - 0.1 * st.psi;
+                c.rpm = 600.0 - 4.0 * st.x;
+                c.source = "PILOT";
+                w.add_command(c, vessel);
+            }
+        }
+        ls::event_row e;
+        e.run_id = id;
+        e.kind = "DOCKED";
+        e.step = steps;
+        e.t = 0.1 * steps;
+        e.origin = "pilot";
+        w.add_event(e, vessel);
+    }
+    w.flush();
+}
+
+// What harbour-controller commands for state `s` with model `m` (paper features, the default
+// ship's limits).
+std::pair<double, double> expected_answer(const ann::model& m, const harbour_msg_ShipState& s)
+{
+    ann::motion_state ms;
+    ms.x_m = s.x;
+    ms.y_m = s.y;
+    ms.psi_rad = s.psi;
+    const Eigen::VectorXd y
+        = m.predict(ann::compute_features(ann::feature_set::paper, ms, ann::berth_pose{}));
+    const harbour::dynamics::limits lim;
+    return {std::clamp(y(0), -lim.rudder_max_rad, lim.rudder_max_rad),
+        std::clamp(y(1), lim.rpm_min, lim.rpm_max)};
+}
+
+// Every step of run 1 up to `last` answered once (re-sent states the same way): by the constant
+// model (rpm `rpm0`) before a step k, by `m` from k on. Returns k (−1: `m` never answered).
+long long switch_step(const harness& h, const ann::model& m, double rpm0, long long last)
+{
+    const auto cmds = h.commands(1, vessel);
+    const auto states = h.states(1);
+    long long from = -1;
+    for (long long k = 0; k <= last; ++k) {
+        const auto c = cmds.find(k);
+        const auto st = states.find(k);
+        if (c == cmds.end() || st == states.end()) {
+            ADD_FAILURE() << "step " << k << " has no " << (c == cmds.end() ? "command" : "state");
+            return -2;
+        }
+        const auto want = expected_answer(m, st->second.front());
+        for (const auto& one : c->second) {
+            const bool old_model = one.rpm == rpm0 && one.rudder == 0.0;
+            const bool new_model = std::abs(one.rudder - want.first) < 1e-9
+                && std::abs(one.rpm - want.second) < 1e-6;
+            if (from < 0 && new_model && !old_model) {
+                from = k;
+            }
+            if (from >= 0 ? !new_model : !old_model) {
+                ADD_FAILURE() << "step " << k << ": rudder " << one.rudder << ", rpm " << one.rpm
+                              << (from >= 0 ? " is not the trainer's model's answer "
+                                            : " is not the first model's answer ")
+                              << want.first << ", " << want.second;
+                return -2;
+            }
+        }
+    }
+    return from;
+}
+
+} // namespace
+
+// (g) harbour-trainer as a process: it trains on the log it is given, records the model in the
+// log's models table, and publishes it; the controller flying a run takes it between two steps
+// (every step answered once, by one model or the other), and announces it.
+TEST(controller, a_model_from_harbour_trainer_is_taken_between_two_steps)
+{
+    constexpr int domain = 78;
+    const std::string db = suite.path("demo.db");
+    write_demonstrations(db, 6);
+    const std::string m0
+        = write_file(suite.path("m0.json"), ann::to_text(constant_model(0.0, 300)));
+    const std::string out = suite.path("models");
+    std::filesystem::remove_all(out);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", m0});
+    harness h(domain);
+    run_spec r;
+    r.commander = "controller";
+    r.time_limit_s = 100000; // ended by STOP
+    h.start(r);
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= 50; }, 30s))
+        << plant->output() << controller->output();
+
+    auto trainer = suite.start(HARBOUR_TRAINER_EXE, "trainer", domain,
+        {"--db", db, "--out", out, "--train-now", "--features", "paper", "--epochs", "200",
+            "--model-id", "tr", "--log-level", "info"});
+    ASSERT_TRUE(h.pump_until(
+        [&] {
+            return h.announced_model("controller")
+                == std::pair<std::string, std::uint32_t>("tr", 1);
+        },
+        60s))
+        << trainer->output() << controller->output();
+    const long long taken_at = h.last_state_step(1);
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= taken_at + 50; }, 30s));
+    h.stop(1);
+    const auto e = h.wait_terminal(1, 10s);
+    ASSERT_TRUE(e.has_value()) << plant->output();
+    EXPECT_EQ(e->kind, harbour_msg_EVENT_STOPPED);
+
+    // The file it wrote is the model the controller answered with from one step on.
+    const std::string file = out + "/tr.v1.json";
+    ASSERT_TRUE(std::filesystem::exists(file)) << trainer->output();
+    const ann::model m = ann::load_model(file);
+    const long long from = switch_step(h, m, 300, taken_at + 40);
+    EXPECT_GT(from, 50);
+    EXPECT_LE(from, taken_at + 1);
+    std::printf("harbour-trainer's v1 answers from step %lld on (announced at step %lld)\n", from,
+        taken_at);
+
+    trainer->signal(SIGTERM);
+    EXPECT_EQ(trainer->wait_exit(10s), 0) << trainer->output();
+    const std::string said = trainer->output();
+    EXPECT_NE(said.find("'tr' v1: 6 runs, 600 samples"), std::string::npos) << said;
+    EXPECT_NE(said.find("published for every vessel"), std::string::npos) << said;
+    // Recorded beside the runs: the row, its file, published.
+    const auto rows = harbour::logstore::model_registry(db).all();
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].model_id, "tr");
+    EXPECT_EQ(rows[0].version, 1);
+    EXPECT_TRUE(rows[0].published);
+    EXPECT_EQ(rows[0].file, std::filesystem::absolute(file).string());
+    EXPECT_EQ(rows[0].runs, 6);
+    EXPECT_EQ(rows[0].samples, 600);
+    EXPECT_GT(rows[0].score, 0.0);
+    EXPECT_LT(rows[0].score, 1.0);
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
+}
+
+// (h) A trainer SIGKILLed in the middle of a training leaves the last good model in place: the
+// controller keeps answering with it, no file or row of the unfinished model exists, and a
+// restarted trainer offers the last model again and numbers on from the table.
+TEST(controller, a_trainer_killed_mid_training_leaves_the_last_good_model_in_place)
+{
+    constexpr int domain = 79;
+    const std::string db = suite.path("demo.db");
+    write_demonstrations(db, 6);
+    const std::string m0
+        = write_file(suite.path("m0.json"), ann::to_text(constant_model(0.0, 300)));
+    const std::string out = suite.path("models");
+    std::filesystem::remove_all(out);
+    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", m0});
+    harness h(domain);
+    run_spec r;
+    r.commander = "controller";
+    r.time_limit_s = 100000;
+    h.start(r);
+    const std::vector<std::string> common{
+        "--db", db, "--out", out, "--train-now", "--features", "paper", "--model-id", "tr"};
+    const auto with = [&](std::vector<std::string> extra) {
+        extra.insert(extra.begin(), common.begin(), common.end());
+        return extra;
+    };
+    const auto has = [&](std::uint32_t v) {
+        return [&h, v] {
+            return h.announced_model("controller")
+                == std::pair<std::string, std::uint32_t>("tr", v);
+        };
+    };
+    {
+        auto first
+            = suite.start(HARBOUR_TRAINER_EXE, "trainer1", domain, with({"--epochs", "200"}));
+        ASSERT_TRUE(h.pump_until(has(1), 60s)) << first->output() << controller->output();
+        first->signal(SIGTERM);
+        ASSERT_EQ(first->wait_exit(10s), 0) << first->output();
+    }
+    // The second offers v1 again (the controller has it: nothing changes), then trains v2 for
+    // far longer than the test lasts, and is killed while at it.
+    auto second
+        = suite.start(HARBOUR_TRAINER_EXE, "trainer2", domain, with({"--epochs", "10000000"}));
+    ASSERT_TRUE(second->wait_output("training 'tr' v2", 30s)) << second->output();
+    EXPECT_NE(second->output().find("offering 'tr' v1 again"), std::string::npos);
+    const long long killed_at = h.last_state_step(1);
+    second->signal(SIGKILL);
+    ASSERT_TRUE(second->wait_exit(5s).has_value());
+    ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= killed_at + 200; }, 30s))
+        << controller->output();
+    EXPECT_TRUE(has(1)());
+    h.stop(1);
+    ASSERT_TRUE(h.wait_terminal(1, 10s).has_value());
+
+    // Every step up to the end answered by v1 from its switch on, through the kill.
+    const ann::model v1 = ann::load_model(out + "/tr.v1.json");
+    const long long from = switch_step(h, v1, 300, killed_at + 150);
+    EXPECT_GE(from, 0);
+    std::vector<std::string> files;
+    for (const auto& f : std::filesystem::directory_iterator(out)) {
+        files.push_back(f.path().filename().string());
+    }
+    EXPECT_EQ(files, std::vector<std::string>{"tr.v1.json"}) << "v2 left something behind";
+    EXPECT_EQ(harbour::logstore::model_registry(db).all().size(), 1u);
+    EXPECT_EQ(controller->output().find("rejected 1"), std::string::npos);
+
+    // A third trainer: v1 offered again, the next one is v2.
+    auto third = suite.start(HARBOUR_TRAINER_EXE, "trainer3", domain, with({"--epochs", "50"}));
+    ASSERT_TRUE(third->wait_output("'tr' v2: 6 runs", 60s)) << third->output();
+    third->signal(SIGTERM);
+    EXPECT_EQ(third->wait_exit(10s), 0);
+    const auto rows = harbour::logstore::model_registry(db).all();
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[1].version, 2);
+    controller->signal(SIGTERM);
+    EXPECT_EQ(controller->wait_exit(5s), 0);
+    plant->signal(SIGTERM);
+    EXPECT_EQ(plant->wait_exit(5s), 0);
 }

@@ -41,7 +41,7 @@ struct trainer_counters {
     std::uint64_t runs_logged = 0; // LOGGED complete
     std::uint64_t trainings = 0; // finished, good or not
     std::uint64_t failed = 0; // threw (no data yet, diverged, ...)
-    std::uint64_t published = 0;
+    std::uint64_t published = 0; // new models sent (not the last one offered again at start)
     std::uint64_t kept = 0; // not better: recorded, not sent
     std::uint64_t flights = 0; // runs counted to one of its models
 };
