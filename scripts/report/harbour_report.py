@@ -4,7 +4,7 @@ trainer's report folders. Debian's python3-matplotlib draws the figures (docs/re
 why). Units: the log holds SI and radians; figures show metres, degrees, rpm and seconds.
 
 usage: harbour_report.py --db LOG.db --out REPORT_DIR [--train-dir calm=DIR --train-dir waves=DIR]
-                         [--predictions PREDICTIONS.json] [--title TEXT]
+                         [--predictions PREDICTIONS.json] [--beyond BEYOND.json] [--title TEXT]
 """
 import argparse
 import html
@@ -277,6 +277,49 @@ def prediction_figure(db, case, path):
     plt.close(fig)
 
 
+def beyond_figure(studies, path):
+    """Closed-loop success over held-out random scenarios, before and after harbour improve
+    (one pair of bars per study), and the docking time's median with its 10-90 % range."""
+    fig, (ax, at) = plt.subplots(1, 2, figsize=(12, 4.4))
+    names = [s["name"] for s in studies]
+    xs = range(len(studies))
+    width = 0.38
+    for offset, key, colour in ((-width / 2, "before", "#bbbbbb"), (width / 2, "after", "#2a7ab0")):
+        fractions = []
+        for s in studies:
+            r = s[key]
+            total = r.get("total") or 0
+            fractions.append(100.0 * r.get("docked", 0) / total if total else 0.0)
+        bars = ax.bar([x + offset for x in xs], fractions, width, color=colour,
+                      label="before" if key == "before" else
+                      f"after {studies[0]['rounds']} rounds of harbour improve")
+        for b, s in zip(bars, studies):
+            r = s[key]
+            ax.text(b.get_x() + b.get_width() / 2, b.get_height() + 1,
+                    f"{r.get('docked', 0)}/{r.get('total', 0)}", ha="center", fontsize=9)
+    ax.set_xticks(list(xs))
+    ax.set_xticklabels(names, fontsize=8)
+    ax.set_ylim(0, 110)
+    ax.set_ylabel("docked within the tolerance box (% of held-out scenarios)")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+    for offset, key, colour in ((-0.1, "before", "#888888"), (0.1, "after", "#2a7ab0")):
+        for x, s in zip(xs, studies):
+            t = s[key].get("time_s") or {}
+            if t.get("p50") is None:
+                continue
+            lo, mid, hi = t.get("p10", t["p50"]), t["p50"], t.get("p90", t["p50"])
+            at.errorbar([x + offset], [mid], yerr=[[mid - lo], [hi - mid]], fmt="o",
+                        color=colour, capsize=4)
+    at.set_xticks(list(xs))
+    at.set_xticklabels(names, fontsize=8)
+    at.set_ylabel("time to dock (s): median, 10-90 %")
+    at.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--db", required=True)
@@ -285,6 +328,8 @@ def main():
     ap.add_argument("--model", action="append", default=[], metavar="CONDITION=FILE")
     ap.add_argument("--grid-dir", action="append", default=[], metavar="CONDITION=DIR")
     ap.add_argument("--predictions")
+    ap.add_argument("--beyond", help="beyond.json of harbour demo: evaluations before and after "
+                    "harbour improve")
     ap.add_argument("--title", default="harbour demo report")
     ap.add_argument("--commander", default="pilot", help="commander of the campaign runs")
     a = ap.parse_args()
@@ -357,6 +402,31 @@ def main():
             "<h2>Predictions (paper Table 4, Fig. 11, 12)</h2><table><tr><th>case</th><th>initial</th>"
             "<th>docked</th><th>time (s)</th><th>Δx (m)</th><th>Δy (m)</th><th>Δψ (°)</th></tr>"
             + "".join(rows) + "</table>" + "".join(imgs))
+
+    if a.beyond:
+        with open(a.beyond) as f:
+            studies = json.load(f)
+        if studies:
+            beyond_figure(studies, os.path.join(a.out, "beyond.png"))
+            rows = []
+            for st in studies:
+                for key in ("before", "after"):
+                    r = st[key]
+                    t = r.get("time_s") or {}
+                    med = t.get("p50")
+                    rows.append(
+                        f"<tr><td>{html.escape(st['name'])}</td><td>{key}</td>"
+                        f"<td>{r.get('docked', 0)}/{r.get('total', 0)}</td>"
+                        f"<td>{'-' if med is None else f'{med:.1f}'}</td>"
+                        f"<td>{len(r.get('failures', []))}</td></tr>")
+            sections.append(
+                "<h2>Beyond the paper: any start, any berth</h2><p>Held-out random start states "
+                "(x, y in ±10 m, ψ in ±90°, at rest) and random berths, seeds no training run "
+                "used, flown by the network before and after rounds of harbour improve (the "
+                "pilot labels every state the network visits, in shadow; the network is "
+                "retrained on all labels so far).</p><img src='beyond.png'><table><tr><th>study"
+                "</th><th>model</th><th>docked</th><th>median time (s)</th><th>failures</th>"
+                "</tr>" + "".join(rows) + "</table>")
 
     page = (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(a.title)}</title>"
             "<style>body{font-family:sans-serif;max-width:1250px;margin:auto}img{max-width:100%}"

@@ -39,6 +39,11 @@ struct demo_options {
     std::uint64_t seed = 1;
     int domain = -1;
     bool keep = false;
+    // Beyond the paper: held-out random scenarios per evaluation (0: the stage is skipped), and
+    // harbour improve's rounds of `beyond_round` runs.
+    int beyond = 50;
+    int beyond_rounds = 2;
+    int beyond_round = 16;
     std::vector<double> extra_calm_deg{-82.5, -67.5, 52.5, 82.5};
     std::vector<double> extra_waves_deg{-82.5, -67.5, 37.5, 82.5};
 };
@@ -109,7 +114,13 @@ demo_options parse_options(int argc, char** argv)
         cxxopts::value<std::string>()->default_value("1"))("domain",
         "first DDS domain id; each stage uses its own from here (default: 110 + pid % "
         "90)",
-        cxxopts::value<std::string>())("keep",
+        cxxopts::value<std::string>())("beyond",
+        "held-out random scenarios per evaluation of the beyond-the-paper stage (random starts, "
+        "random berths, before and after harbour improve; 0: skip it)",
+        cxxopts::value<std::string>()->default_value("50"))("beyond-rounds",
+        "harbour improve rounds in that stage", cxxopts::value<std::string>()->default_value("2"))(
+        "beyond-round-runs", "runs per improve round in that stage",
+        cxxopts::value<std::string>()->default_value("16"))("keep",
         "keep an existing log in DIR (default: start a "
         "new one)")("h,help", "this help");
     const auto parsed = harbour::cli::parse_or_help(opts, argc, argv,
@@ -136,6 +147,12 @@ demo_options parse_options(int argc, char** argv)
                    args["domain"].as<std::string>(), "--domain", 0, 220))
                                     : 110 + static_cast<int>(::getpid() % 90);
     o.keep = args.count("keep") != 0;
+    o.beyond = static_cast<int>(
+        harbour::common::parse_integer(args["beyond"].as<std::string>(), "--beyond", 0, 100000));
+    o.beyond_rounds = static_cast<int>(harbour::common::parse_integer(
+        args["beyond-rounds"].as<std::string>(), "--beyond-rounds", 1, 100));
+    o.beyond_round = static_cast<int>(harbour::common::parse_integer(
+        args["beyond-round-runs"].as<std::string>(), "--beyond-round-runs", 1, 100000));
     return o;
 }
 
@@ -160,7 +177,10 @@ int run_demo(int argc, char** argv)
     };
 
     // 1. Campaigns of the demonstrator (paper Table 3).
-    std::printf("[%5.1f s] 1/5 campaigns: 13 headings in calm water and 13 in waves\n", elapsed());
+    // Stages: campaigns, training, predictions, reference runs, [beyond the paper,] report.
+    const int stages = o.beyond > 0 ? 6 : 5;
+    std::printf("[%5.1f s] 1/%d campaigns: 13 headings in calm water and 13 in waves\n", elapsed(),
+        stages);
     std::fflush(stdout);
     std::string campaign_out;
     int rc = run_stage("campaign",
@@ -196,9 +216,9 @@ int run_demo(int argc, char** argv)
     auto model_path = [&](const method& m, const std::string& cond) {
         return (out / "models" / (m.prefix + cond + ".json")).string();
     };
-    std::printf("[%5.1f s] 2/5 training: relu 5×15, %d epochs, random 75/25 split (the paper's), "
+    std::printf("[%5.1f s] 2/%d training: relu 5×15, %d epochs, random 75/25 split (the paper's), "
                 "per condition, with the paper's inputs and with harbour's\n",
-        elapsed(), o.epochs);
+        elapsed(), stages, o.epochs);
     std::fflush(stdout);
     // Two recipes, both the paper's 5 × 15 ReLU network for 5000 epochs: the paper's inputs
     // (x, y, ψ), and harbour's (x, y, ψ, u, v, r), which also sees how the boat is moving and
@@ -246,9 +266,9 @@ int run_demo(int argc, char** argv)
     for (double h : o.extra_waves_deg) {
         cases.push_back({"waves beyond " + fmt(h), "waves", h, false});
     }
-    std::printf("[%5.1f s] 3/5 predictions: the ANN controller docks from %zu initial states "
+    std::printf("[%5.1f s] 3/%d predictions: the ANN controller docks from %zu initial states "
                 "(4 of Table 4, %zu beyond the paper)\n",
-        elapsed(), cases.size(), cases.size() - 4);
+        elapsed(), stages, cases.size(), cases.size() - 4);
     std::fflush(stdout);
     nlohmann::json predictions = nlohmann::json::array();
     for (const auto& m : methods) {
@@ -282,7 +302,7 @@ int run_demo(int argc, char** argv)
     }
 
     // 4. The demonstrator from the same initial states, to compare paths (Fig. 11, 12).
-    std::printf("[%5.1f s] 4/5 the demonstrator from the same initial states\n", elapsed());
+    std::printf("[%5.1f s] 4/%d the demonstrator from the same initial states\n", elapsed(), stages);
     std::fflush(stdout);
     for (const char* cond : {"calm", "waves"}) {
         std::string headings;
@@ -325,8 +345,86 @@ int run_demo(int argc, char** argv)
         f << predictions.dump(2) << '\n';
     }
 
-    // 5. The report.
-    std::printf("[%5.1f s] 5/5 report\n", elapsed());
+    // 5. Beyond the paper: any start, any berth, before and after harbour improve.
+    nlohmann::json beyond_results = nlohmann::json::array();
+    if (o.beyond > 0) {
+        std::printf("[%5.1f s] 5/%d beyond the paper: %d held-out random starts (and berths), "
+                    "before and after %d rounds of harbour improve (%d runs each)\n",
+            elapsed(), stages, o.beyond, o.beyond_rounds, o.beyond_round);
+        std::fflush(stdout);
+        const std::string held_out = "random:" + std::to_string(o.beyond);
+        auto evaluate = [&](const std::string& model, bool berths) {
+            std::vector<std::string> args = {"evaluate", "--model", model, "--condition", "calm",
+                "--starts", held_out, "--vessels", "4", "--json", "--quiet", "--domain",
+                next_domain()};
+            if (berths) {
+                args.insert(args.end(), {"--berths", "random"});
+            }
+            std::string json_out;
+            const int erc = run_stage("evaluate", args, &json_out, false);
+            if (erc != 0) {
+                std::fputs(json_out.c_str(), stdout);
+                stage_failed("the evaluation of " + model, erc);
+            }
+            const auto end = json_out.find_last_not_of('\n');
+            const auto start = json_out.rfind('\n', end);
+            return nlohmann::json::parse(json_out.substr(
+                start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1));
+        };
+        struct study {
+            std::string name, model, improved;
+            bool berths;
+        };
+        const std::string berth_model = (out / "models" / "berth-calm.json").string();
+        {
+            // One network in the berth's frame for every berth: trained on the same calm runs.
+            const fs::path rep = out / "train" / "berth-calm";
+            fs::create_directories(rep);
+            rc = run_stage("train berth-calm",
+                {"train", "--db", db, "--condition", "calm", "--commander", "pilot", "--features",
+                    "berth", "--split", "random", "--epochs", std::to_string(o.epochs), "--layers",
+                    "5", "--width", "15", "--activation", "relu", "--seed", std::to_string(o.seed),
+                    "--out", berth_model, "--report", rep.string()},
+                nullptr);
+            if (rc != 0) {
+                stage_failed("training the berth-frame network", rc);
+            }
+        }
+        const std::vector<study> studies = {
+            {"random starts, calm (harbour's inputs)", model_path(methods[0], "calm"),
+                (out / "models" / "calm-improved.json").string(), false},
+            {"random starts and berths, calm (berth frame)", berth_model,
+                (out / "models" / "berth-calm-improved.json").string(), true}};
+        for (const auto& st : studies) {
+            const auto before = evaluate(st.model, st.berths);
+            std::vector<std::string> args = {"improve", "--model", st.model, "--condition", "calm",
+                "--starts", "random:" + std::to_string(o.beyond_round), "--rounds",
+                std::to_string(o.beyond_rounds), "--db", db, "--out", st.improved, "--vessels",
+                "4", "--domain", next_domain()};
+            if (st.berths) {
+                args.insert(args.end(), {"--berths", "random"});
+            }
+            std::string improve_out;
+            rc = run_stage("improve", args, &improve_out, false);
+            if (rc != 0) {
+                std::fputs(improve_out.c_str(), stdout);
+                stage_failed("harbour improve on " + st.model, rc);
+            }
+            const auto after = evaluate(st.improved, st.berths);
+            std::printf("  %-46s docked %3d/%d before, %3d/%d after improve\n", st.name.c_str(),
+                before.value("docked", 0), before.value("total", 0), after.value("docked", 0),
+                after.value("total", 0));
+            std::fflush(stdout);
+            beyond_results.push_back({{"name", st.name}, {"model", st.model}, {"improved", st.improved},
+                {"berths", st.berths}, {"rounds", o.beyond_rounds},
+                {"round_runs", o.beyond_round}, {"before", before}, {"after", after}});
+        }
+        std::ofstream f(out / "beyond.json");
+        f << beyond_results.dump(2) << '\n';
+    }
+
+    // 6. The report.
+    std::printf("[%5.1f s] %d/%d report\n", elapsed(), stages, stages);
     std::fflush(stdout);
     {
         std::vector<std::string> args = {find_report_script(), "--db", db, "--out",
@@ -343,6 +441,10 @@ int run_demo(int argc, char** argv)
         if (o.grid_epochs > 0) {
             args.push_back("--grid-dir");
             args.push_back("calm=" + (out / "train" / "grid-calm").string());
+        }
+        if (!beyond_results.empty()) {
+            args.push_back("--beyond");
+            args.push_back((out / "beyond.json").string());
         }
         harbour::launch::process p({"report", "/usr/bin/python3", args, {}},
             [](const std::string&, bool, const std::string& line) {
@@ -386,6 +488,13 @@ int run_demo(int argc, char** argv)
                 "the paper (harbour's inputs): %zu of %zu docked. %.0f s in all.\n",
         harbour_ok ? "all four cases docked" : "NOT all four cases docked", paper_method_docked,
         paper_method_cases, beyond_docked, beyond, elapsed());
+    for (const auto& b : beyond_results) {
+        std::printf("Beyond the paper, %s: docked %d/%d held-out before, %d/%d after %d rounds of "
+                    "harbour improve.\n",
+            b["name"].get<std::string>().c_str(), b["before"].value("docked", 0),
+            b["before"].value("total", 0), b["after"].value("docked", 0),
+            b["after"].value("total", 0), b["rounds"].get<int>());
+    }
     std::printf("report: %s\n", (out / "report" / "index.html").string().c_str());
     std::fflush(stdout);
     return harbour_ok ? harbour::common::exit_ok : harbour::common::exit_failure;
