@@ -179,8 +179,8 @@ int run_demo(int argc, char** argv)
     // 1. Campaigns of the demonstrator (paper Table 3).
     // Stages: campaigns, training, predictions, reference runs, [beyond the paper,] report.
     const int stages = o.beyond > 0 ? 6 : 5;
-    std::printf("[%5.1f s] 1/%d campaigns: 13 headings in calm water and 13 in waves\n", elapsed(),
-        stages);
+    std::printf(
+        "[%5.1f s] 1/%d campaigns: 13 headings in calm water and 13 in waves\n", elapsed(), stages);
     std::fflush(stdout);
     std::string campaign_out;
     int rc = run_stage("campaign",
@@ -302,7 +302,8 @@ int run_demo(int argc, char** argv)
     }
 
     // 4. The demonstrator from the same initial states, to compare paths (Fig. 11, 12).
-    std::printf("[%5.1f s] 4/%d the demonstrator from the same initial states\n", elapsed(), stages);
+    std::printf(
+        "[%5.1f s] 4/%d the demonstrator from the same initial states\n", elapsed(), stages);
     std::fflush(stdout);
     for (const char* cond : {"calm", "waves"}) {
         std::string headings;
@@ -354,9 +355,9 @@ int run_demo(int argc, char** argv)
         std::fflush(stdout);
         const std::string held_out = "random:" + std::to_string(o.beyond);
         auto evaluate = [&](const std::string& model, bool berths) {
-            std::vector<std::string> args = {"evaluate", "--model", model, "--condition", "calm",
-                "--starts", held_out, "--vessels", "4", "--json", "--quiet", "--domain",
-                next_domain()};
+            std::vector<std::string> args
+                = {"evaluate", "--model", model, "--condition", "calm", "--starts", held_out,
+                    "--vessels", "4", "--json", "--quiet", "--domain", next_domain()};
             if (berths) {
                 args.insert(args.end(), {"--berths", "random"});
             }
@@ -368,8 +369,8 @@ int run_demo(int argc, char** argv)
             }
             const auto end = json_out.find_last_not_of('\n');
             const auto start = json_out.rfind('\n', end);
-            return nlohmann::json::parse(json_out.substr(
-                start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1));
+            return nlohmann::json::parse(json_out.substr(start == std::string::npos ? 0 : start + 1,
+                end - (start == std::string::npos ? 0 : start + 1) + 1));
         };
         struct study {
             std::string name, model, improved;
@@ -390,17 +391,17 @@ int run_demo(int argc, char** argv)
                 stage_failed("training the berth-frame network", rc);
             }
         }
-        const std::vector<study> studies = {
-            {"random starts, calm (harbour's inputs)", model_path(methods[0], "calm"),
-                (out / "models" / "calm-improved.json").string(), false},
-            {"random starts and berths, calm (berth frame)", berth_model,
-                (out / "models" / "berth-calm-improved.json").string(), true}};
+        const std::vector<study> studies
+            = {{"random starts, calm (harbour's inputs)", model_path(methods[0], "calm"),
+                   (out / "models" / "calm-improved.json").string(), false},
+                {"random starts and berths, calm (berth frame)", berth_model,
+                    (out / "models" / "berth-calm-improved.json").string(), true}};
         for (const auto& st : studies) {
             const auto before = evaluate(st.model, st.berths);
             std::vector<std::string> args = {"improve", "--model", st.model, "--condition", "calm",
                 "--starts", "random:" + std::to_string(o.beyond_round), "--rounds",
-                std::to_string(o.beyond_rounds), "--db", db, "--out", st.improved, "--vessels",
-                "4", "--domain", next_domain()};
+                std::to_string(o.beyond_rounds), "--db", db, "--out", st.improved, "--vessels", "4",
+                "--domain", next_domain()};
             if (st.berths) {
                 args.insert(args.end(), {"--berths", "random"});
             }
@@ -415,8 +416,8 @@ int run_demo(int argc, char** argv)
                 before.value("docked", 0), before.value("total", 0), after.value("docked", 0),
                 after.value("total", 0));
             std::fflush(stdout);
-            beyond_results.push_back({{"name", st.name}, {"model", st.model}, {"improved", st.improved},
-                {"berths", st.berths}, {"rounds", o.beyond_rounds},
+            beyond_results.push_back({{"name", st.name}, {"model", st.model},
+                {"improved", st.improved}, {"berths", st.berths}, {"rounds", o.beyond_rounds},
                 {"round_runs", o.beyond_round}, {"before", before}, {"after", after}});
         }
         std::ofstream f(out / "beyond.json");

@@ -3,6 +3,8 @@
 #include "harbour/common/version.hpp"
 #include "harbour/logstore/schema.hpp"
 
+#include <sqlite3.h>
+
 #include <algorithm>
 #include <array>
 #include <iostream>
@@ -303,6 +305,9 @@ writer::~writer()
 
 void writer::begin_batch()
 {
+    if (failed_) {
+        throw *failed_;
+    }
     if (!in_batch_) {
         db_.exec("BEGIN IMMEDIATE");
         in_batch_ = true;
@@ -960,13 +965,26 @@ writer::commit_hold::~commit_hold()
 void writer::commit()
 {
     commit_due_ = false;
+    if (failed_) {
+        throw *failed_;
+    }
     if (!in_batch_) {
         return;
     }
-    for (const run_key& key : dirty_runs_) {
-        refresh_run(key);
+    try {
+        for (const run_key& key : dirty_runs_) {
+            refresh_run(key);
+        }
+        db_.exec("COMMIT");
+    } catch (const sqlite_error& e) {
+        // SQLite ends the transaction itself on some errors (SQLITE_FULL, SQLITE_IOERR): the
+        // batch is gone, and a COMMIT retried later would only say "no transaction is active".
+        if (sqlite3_get_autocommit(db_.handle()) != 0) {
+            in_batch_ = false;
+            failed_ = e;
+        }
+        throw;
     }
-    db_.exec("COMMIT");
     in_batch_ = false;
     pending_ = 0;
     dirty_runs_.clear();

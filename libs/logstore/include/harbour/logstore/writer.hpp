@@ -226,6 +226,9 @@ private:
     statement last_state_;
 
     bool in_batch_ = false;
+    // The commit that failed with SQLite rolling the batch back (a full disk): every later
+    // commit or batch rethrows it, so the reason a logger exits with is the first one.
+    std::optional<sqlite_error> failed_;
     int holds_ = 0; // hold_commits() guards alive
     bool commit_due_ = false; // a commit_now() waits for the last guard
     std::size_t pending_ = 0;
