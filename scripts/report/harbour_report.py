@@ -299,9 +299,9 @@ def beyond_figure(studies, path):
                     f"{r.get('docked', 0)}/{r.get('total', 0)}", ha="center", fontsize=9)
     ax.set_xticks(list(xs))
     ax.set_xticklabels(names, fontsize=8)
-    ax.set_ylim(0, 110)
+    ax.set_ylim(0, 125)
     ax.set_ylabel("docked within the tolerance box (% of held-out scenarios)")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper center", ncol=2, fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
     for offset, key, colour in ((-0.1, "before", "#888888"), (0.1, "after", "#2a7ab0")):
         for x, s in zip(xs, studies):
