@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -674,4 +676,22 @@ TEST(scenario_draw_berths, fraction_of_a_berth_is_the_papers_box_at_the_papers_b
 }
 
 } // namespace
+TEST(scenario_files, every_shipped_scenario_loads_and_under_way_starts_moving)
+{
+    std::size_t loaded = 0;
+    for (const auto& f : std::filesystem::directory_iterator(deploy + "/scenarios")) {
+        if (f.path().extension() == ".toml") {
+            EXPECT_NO_THROW((void)load_scenario(f.path().string())) << f.path();
+            ++loaded;
+        }
+    }
+    EXPECT_GE(loaded, 7u);
+    const auto s = load_scenario(deploy + "/scenarios/under-way.toml");
+    EXPECT_TRUE(s.starts.given);
+    expect_range(s.starts.u_mps, 0.0, 1.0, "u");
+    const start_box at_rest;
+    expect_range(s.starts.x_m, at_rest.x_m.min, at_rest.x_m.max, "x");
+    expect_range(s.starts.psi_rad, at_rest.psi_rad.min, at_rest.psi_rad.max, "psi");
+}
+
 } // namespace harbour::scenario
