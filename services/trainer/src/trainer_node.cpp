@@ -137,6 +137,8 @@ struct trainer_node::impl {
                     registry.count_flight(
                         opt.model_id, it->second, e.kind == protocol::event_kind::docked);
                     ++counters.flights;
+                    spdlog::info("'{}' v{} flew {} run {}: {}", opt.model_id, it->second, e.vessel,
+                        e.run_id, protocol::name_of(e.kind));
                     flown_with.erase(it);
                 }
                 return;

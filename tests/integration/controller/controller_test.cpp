@@ -923,6 +923,18 @@ TEST(controller, a_model_from_harbour_trainer_is_taken_between_two_steps)
     std::printf("harbour-trainer's v1 answers from step %lld on (announced at step %lld)\n", from,
         taken_at);
 
+    // A run flown from its start with v1 in force is v1's closed-loop score.
+    run_spec second;
+    second.run_id = 2;
+    second.commander = "controller";
+    second.time_limit_s = 5.0;
+    h.start(second);
+    const auto e2 = h.wait_terminal(2, 30s);
+    ASSERT_TRUE(e2.has_value()) << plant->output();
+    EXPECT_EQ(e2->kind, harbour_msg_EVENT_TIMEOUT);
+    ASSERT_TRUE(trainer->wait_output("'tr' v1 flew boat1 run 2: TIMEOUT", 10s))
+        << trainer->output();
+
     trainer->signal(SIGTERM);
     EXPECT_EQ(trainer->wait_exit(10s), 0) << trainer->output();
     const std::string said = trainer->output();
@@ -939,6 +951,8 @@ TEST(controller, a_model_from_harbour_trainer_is_taken_between_two_steps)
     EXPECT_EQ(rows[0].samples, 600);
     EXPECT_GT(rows[0].score, 0.0);
     EXPECT_LT(rows[0].score, 1.0);
+    EXPECT_EQ(rows[0].flown, 1); // run 2; run 1 started before v1 existed
+    EXPECT_EQ(rows[0].docked, 0);
     controller->signal(SIGTERM);
     EXPECT_EQ(controller->wait_exit(5s), 0);
     plant->signal(SIGTERM);
