@@ -634,19 +634,26 @@ bool cosim_session::stop()
         s.logger_ok = true;
         return true;
     }
-    // SIGTERM to several processes at once, then their exits, so that they wind down in parallel.
-    const auto stop_together
-        = [](const std::vector<launch::process*>& ps, std::chrono::seconds grace) {
-              for (auto* p : ps) {
-                  p->signal(SIGTERM);
-              }
-              for (auto* p : ps) {
-                  if (!p->wait_for(grace)) {
-                      p->signal(SIGKILL);
-                      (void)p->wait();
-                  }
-              }
-          };
+    // SIGTERM to several processes at once, then their exits within one shared grace period, so
+    // that they wind down in parallel and a slow one costs the grace once, not once per process.
+    // One still there at the end is killed, and named: a shutdown that needed SIGKILL is a fault.
+    const auto stop_together = [](const std::vector<launch::process*>& ps,
+                                   std::chrono::seconds grace) {
+        for (auto* p : ps) {
+            p->signal(SIGTERM);
+        }
+        const auto deadline = steady::now() + grace;
+        for (auto* p : ps) {
+            const auto left = std::max(std::chrono::nanoseconds(0),
+                std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - steady::now()));
+            if (!p->wait_for(std::chrono::duration_cast<std::chrono::milliseconds>(left))) {
+                std::fprintf(stderr, "harbour: %s did not exit within %lld s of SIGTERM; killed\n",
+                    p->name().c_str(), static_cast<long long>(grace.count()));
+                p->signal(SIGKILL);
+                (void)p->wait();
+            }
+        }
+    };
     std::vector<launch::process*> producers;
     for (auto* p : {s.commander, s.shadow, s.wave, s.nav, s.gpsd, s.plant}) {
         if (p != nullptr) {

@@ -204,7 +204,13 @@ TEST_F(campaign_test, a_pilot_killed_mid_run_is_reported_aborted_without_a_hang)
             EXPECT_EQ(r.gaps, 0);
         }
     }
-    EXPECT_TRUE(aborted) << out;
+    if (!aborted) {
+        // On a loaded machine the kill can land between two runs: the next run then never
+        // began, and the campaign, which saw the pilot exit, aborted it itself, naming it.
+        EXPECT_NE(
+            out.find("ABORTED (campaign: pilot (killed by SIGKILL) exited)"), std::string::npos)
+            << out;
+    }
 }
 
 TEST_F(campaign_test, runs_spread_over_vessels_log_the_same_as_on_one)
