@@ -344,7 +344,7 @@ TEST(plant_pilot, waves_wait_for_wave_force_and_use_it)
     EXPECT_EQ(e2->kind, harbour_msg_EVENT_ABORTED);
     // The reason names what was missing; on a loaded machine the plant may add that the test's
     // own participant (the commander) briefly lost its 0.25 s liveliness lease meanwhile.
-    const std::string reason = dds::get_string(e2->reason);
+    const std::string reason(dds::get_string(e2->reason));
     EXPECT_EQ(reason.rfind("no WaveForce from the wave provider for step 0 within 1.0 s", 0), 0u)
         << reason;
 }
