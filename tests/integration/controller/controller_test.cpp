@@ -874,25 +874,42 @@ long long switch_step(const harness& h, const ann::model& m, double rpm0, long l
 
 } // namespace
 
+// The scene of the harbour-trainer cases: a log of six demonstrations, a plant and a controller
+// flying run 1 (ended by STOP) with a constant model (rudder 0, rpm 300), and the harness.
+struct trainer_scene {
+    std::string db = suite.path("demo.db");
+    std::string m0;
+    std::string out = suite.path("models");
+    std::unique_ptr<harbour::test::child_process> plant, controller;
+    std::unique_ptr<harness> h;
+
+    explicit trainer_scene(int domain)
+    {
+        write_demonstrations(db, 6);
+        m0 = write_file(suite.path("m0.json"), ann::to_text(constant_model(0.0, 300)));
+        std::filesystem::remove_all(out);
+        plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
+        controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", m0});
+        h = std::make_unique<harness>(domain);
+        run_spec r;
+        r.commander = "controller";
+        r.time_limit_s = 100000;
+        h->start(r);
+    }
+};
+
 // (g) harbour-trainer as a process: it trains on the log it is given, records the model in the
 // log's models table, and publishes it; the controller flying a run takes it between two steps
 // (every step answered once, by one model or the other), and announces it.
 TEST(controller, a_model_from_harbour_trainer_is_taken_between_two_steps)
 {
     constexpr int domain = 78;
-    const std::string db = suite.path("demo.db");
-    write_demonstrations(db, 6);
-    const std::string m0
-        = write_file(suite.path("m0.json"), ann::to_text(constant_model(0.0, 300)));
-    const std::string out = suite.path("models");
-    std::filesystem::remove_all(out);
-    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
-    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", m0});
-    harness h(domain);
-    run_spec r;
-    r.commander = "controller";
-    r.time_limit_s = 100000; // ended by STOP
-    h.start(r);
+    trainer_scene scene(domain);
+    const std::string& db = scene.db;
+    const std::string& out = scene.out;
+    auto& plant = scene.plant;
+    auto& controller = scene.controller;
+    harness& h = *scene.h;
     ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= 50; }, 30s))
         << plant->output() << controller->output();
 
@@ -965,19 +982,12 @@ TEST(controller, a_model_from_harbour_trainer_is_taken_between_two_steps)
 TEST(controller, a_trainer_killed_mid_training_leaves_the_last_good_model_in_place)
 {
     constexpr int domain = 79;
-    const std::string db = suite.path("demo.db");
-    write_demonstrations(db, 6);
-    const std::string m0
-        = write_file(suite.path("m0.json"), ann::to_text(constant_model(0.0, 300)));
-    const std::string out = suite.path("models");
-    std::filesystem::remove_all(out);
-    auto plant = suite.start(HARBOUR_PLANT_EXE, "plant", domain, {"--min-state-readers", "2"});
-    auto controller = suite.start(HARBOUR_CONTROLLER_EXE, "controller", domain, {"--model", m0});
-    harness h(domain);
-    run_spec r;
-    r.commander = "controller";
-    r.time_limit_s = 100000;
-    h.start(r);
+    trainer_scene scene(domain);
+    const std::string& db = scene.db;
+    const std::string& out = scene.out;
+    auto& plant = scene.plant;
+    auto& controller = scene.controller;
+    harness& h = *scene.h;
     const std::vector<std::string> common{
         "--db", db, "--out", out, "--train-now", "--features", "paper", "--model-id", "tr"};
     const auto with = [&](std::vector<std::string> extra) {
