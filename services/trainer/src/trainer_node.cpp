@@ -56,6 +56,11 @@ struct trainer_node::impl {
     int new_runs = 0; // logged complete since the last training began
     // Runs started while a controller flew one of our models: whose flight they count to.
     std::map<std::pair<std::string, std::uint32_t>, std::int64_t> flown_with;
+    // When this process sent each version (DDS source time, ns). A run counts for a version only
+    // when its STARTED was written after that: a STARTED from before this trainer joined (the
+    // events' durable history, delivered whenever discovery completes) says nothing about the
+    // model that flew it.
+    std::map<std::int64_t, dds_time_t> offered_at;
 
     // The worker: one training at a time. `result`/`failure` are handed over under `done_mutex`.
     std::thread worker;
@@ -106,12 +111,20 @@ struct trainer_node::impl {
     }
 
     // Who flies a run of `vessel` now: our model's version if the controller has one in force.
-    std::optional<std::int64_t> our_model_in_force(const std::string& vessel) const
+    // Who flew a run of `vessel` that started at `started` (source time): our model's version if
+    // the controller has it in force and we had sent it before the run started.
+    std::optional<std::int64_t> our_model_in_force(
+        const std::string& vessel, dds_time_t started) const
     {
         for (const auto& p : presence.peers().peers()) {
             if (p.name == opt.controller && p.has(protocol::role::commander) && p.serves(vessel)
                 && p.model_id == opt.model_id && p.model_version > 0) {
-                return static_cast<std::int64_t>(p.model_version);
+                const auto v = static_cast<std::int64_t>(p.model_version);
+                const auto sent = offered_at.find(v);
+                if (sent == offered_at.end() || started < sent->second) {
+                    return std::nullopt;
+                }
+                return v;
             }
         }
         return std::nullopt;
@@ -119,7 +132,7 @@ struct trainer_node::impl {
 
     void take_events()
     {
-        r_event.take_each([&](const harbour_msg_RunEvent& m, const dds_sample_info_t&) {
+        r_event.take_each([&](const harbour_msg_RunEvent& m, const dds_sample_info_t& info) {
             ++counters.events;
             const auto e = node::to_domain(m);
             if (!opt.vessel.empty() && e.vessel != opt.vessel) {
@@ -127,7 +140,7 @@ struct trainer_node::impl {
             }
             const auto key = std::make_pair(e.vessel, e.run_id);
             if (e.kind == protocol::event_kind::started) {
-                if (auto v = our_model_in_force(e.vessel)) {
+                if (auto v = our_model_in_force(e.vessel, info.source_timestamp)) {
                     flown_with[key] = *v;
                 }
                 return;
@@ -283,6 +296,7 @@ struct trainer_node::impl {
         msg.train_mse = m.metrics.value("train_mse", std::numeric_limits<double>::quiet_NaN());
         msg.test_mse = m.metrics.value("test_mse", std::numeric_limits<double>::quiet_NaN());
         msg.model_json = const_cast<char*>(text.c_str()); // not owned: written before it goes
+        offered_at.try_emplace(version, dds_time());
         w_model.write(msg);
     }
 };
