@@ -402,12 +402,12 @@ int bench(int argc, char** argv)
     const auto report = harbour::flood::check_log(db, {sent});
     const double rate = static_cast<double>(sent.samples()) / logged_s;
     std::printf("logger: %lld samples (%lld states, %lld commands) written in %.3f s (%lld "
-                "writes had to wait for acknowledgements), every run "
+                "writes had to wait for acknowledgements, %.3f s in all), every run "
                 "logged in %.3f s: %.0f samples/s = %.0fx one boat at 10 Hz; verdicts %zu/%zu "
                 "complete; stored %lld/%lld, %lld bad rows, integrity %s; logger %s\n",
         static_cast<long long>(sent.samples()), static_cast<long long>(sent.states),
         static_cast<long long>(sent.commands), written_s, static_cast<long long>(sent.refused),
-        logged_s, rate, rate / nominal_rate, complete, runs,
+        sent.waited_s, logged_s, rate, rate / nominal_rate, complete, runs,
         static_cast<long long>(report.states + report.commands),
         static_cast<long long>(sent.samples()), static_cast<long long>(report.bad_rows),
         report.integrity.c_str(), st ? st->describe().c_str() : "did not stop in 30 s");

@@ -18,24 +18,32 @@ using run_key = std::pair<std::string, std::uint32_t>;
 constexpr double dt_s = 0.1; // lockstep step (s)
 constexpr std::size_t max_problems = 20;
 
+// Writes the reliable history refused, and the time spent waiting for acknowledgements.
+struct stalls {
+    std::atomic<std::int64_t> refused{0};
+    std::atomic<std::int64_t> waited_ns{0};
+};
+
 // Waits on `w` for acknowledgements in short slices until `sample` goes or `stop` is set, as
 // dds::outbox does for the plant: false when stopped before it went.
 template <class T>
-bool send(const dds::writer<T>& w, const T& sample, const std::atomic<bool>& stop,
-    std::atomic<std::int64_t>& refused)
+bool send(const dds::writer<T>& w, const T& sample, const std::atomic<bool>& stop, stalls& st)
 {
     while (!stop.load(std::memory_order_relaxed)) {
         if (w.try_write(sample)) {
             return true;
         }
-        refused.fetch_add(1, std::memory_order_relaxed);
-        // Back within the slice once the reader has caught up. A wait that fails at once (a
-        // reader whose type does not match never acknowledges) must not make a busy loop.
+        st.refused.fetch_add(1, std::memory_order_relaxed);
+        // A wait that fails at once (a reader whose type does not match never acknowledges)
+        // must not make a busy loop.
         const auto t0 = clock::now();
         if (dds_wait_for_acks(w.handle(), DDS_MSECS(10)) != DDS_RETCODE_OK
             && clock::now() - t0 < std::chrono::milliseconds(1)) {
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
+        st.waited_ns.fetch_add(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(clock::now() - t0).count(),
+            std::memory_order_relaxed);
     }
     return false;
 }
@@ -139,7 +147,7 @@ struct producer::impl {
     dds::waitset ws;
     mutable std::mutex m;
     ledger sent;
-    std::atomic<std::int64_t> refused{0};
+    stalls stalled;
     std::map<run_key, bool> verdicts;
 
     static dds::participant make_participant(
@@ -257,7 +265,7 @@ void producer::run()
             dds::set_string(c.commander, "pilot");
             m.w_control.write(c);
             if (!send(m.w_event, event_of(vessel, run, harbour_msg_EVENT_STARTED, 0, "started"),
-                    stop_, m.refused)) {
+                    stop_, m.stalled)) {
                 return;
             }
         }
@@ -269,7 +277,7 @@ void producer::run()
         for (std::int64_t k = 0; k <= p.last_step; ++k) {
             for (std::size_t v = 0; v < vessels; ++v) {
                 if (!send(m.w_state, state_sample(static_cast<int>(v) + 1, run, k), stop_,
-                        m.refused)) {
+                        m.stalled)) {
                     return;
                 }
                 std::lock_guard lock(m.m);
@@ -282,7 +290,7 @@ void producer::run()
             }
             for (std::size_t v = 0; v < vessels; ++v) {
                 if (!send(m.w_command, command_sample(static_cast<int>(v) + 1, run, k), stop_,
-                        m.refused)) {
+                        m.stalled)) {
                     return;
                 }
                 std::lock_guard lock(m.m);
@@ -295,7 +303,7 @@ void producer::run()
             const int vessel = static_cast<int>(v) + 1;
             if (!send(m.w_event,
                     event_of(vessel, run, harbour_msg_EVENT_TIMEOUT, p.last_step, "time limit"),
-                    stop_, m.refused)) {
+                    stop_, m.stalled)) {
                 return;
             }
             std::lock_guard lock(m.m);
@@ -309,7 +317,8 @@ ledger producer::sent() const
 {
     std::lock_guard lock(impl_->m);
     ledger l = impl_->sent;
-    l.refused = impl_->refused.load();
+    l.refused = impl_->stalled.refused.load();
+    l.waited_s = static_cast<double>(impl_->stalled.waited_ns.load()) * 1e-9;
     return l;
 }
 

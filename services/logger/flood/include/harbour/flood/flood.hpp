@@ -68,6 +68,7 @@ struct ledger {
     // Writes the reliable history refused at first (too much unacknowledged): each then waited
     // for acknowledgements and went again.
     std::int64_t refused = 0;
+    double waited_s = 0; // wall time those writes spent waiting
     std::int64_t samples() const { return states + commands; }
 };
 
