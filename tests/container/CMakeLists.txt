@@ -5,13 +5,16 @@
 set(dir ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME container_deb_image COMMAND ${dir}/deb_image_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME container_compose_profiles COMMAND ${dir}/compose_profiles_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME container_compose_secured COMMAND ${dir}/compose_security_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME container_dockerfile_full COMMAND ${dir}/dockerfile_full_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME container_image_cleanup COMMAND ${dir}/image_cleanup.sh ${CMAKE_BINARY_DIR})
 # Not serial: the image build is mostly downloading and unpacking Debian packages, which can
 # overlap another test; the compose test comes after the package test, which makes the image.
-set_tests_properties(container_deb_image container_compose_profiles PROPERTIES
+set_tests_properties(container_deb_image container_compose_profiles container_compose_secured
+  PROPERTIES
   LABELS "container;deploy" TIMEOUT 900 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED harbour_ci_image)
-set_tests_properties(container_compose_profiles PROPERTIES DEPENDS container_deb_image)
+set_tests_properties(container_compose_profiles container_compose_secured PROPERTIES
+  DEPENDS container_deb_image)
 # The full multi-stage build compiles everything again: only with HARBOUR_CONTAINER_FULL=1.
 set_tests_properties(container_dockerfile_full PROPERTIES
   LABELS "container;deploy" TIMEOUT 2400 SKIP_RETURN_CODE 77)
