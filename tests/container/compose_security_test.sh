@@ -66,13 +66,14 @@ check "a secured operator in another container sees plant, pilot, wave provider 
 [[ $ok == 1 ]] || cat "$work/status.txt"
 
 # Outsiders, from the host: no security at all, and a certificate from another CA.
-"$h" status --domain $domain --timeout 3 >"$work/plain.txt" 2>&1 || true
+# (HARBOUR_SECURITY is exported for compose: the outsiders must not inherit it.)
+env -u HARBOUR_SECURITY "$h" status --domain $domain --timeout 3 >"$work/plain.txt" 2>&1 || true
 check "an unsecured participant sees no process" \
   "$(grep -q "^domain $domain: 0 processes" "$work/plain.txt" && echo 1 || echo 0)" "$(head -1 "$work/plain.txt")"
-"$h" status --security "$work/other" --domain $domain --expect plant --timeout 3 >"$work/other.txt" 2>&1 && rc=0 || rc=$?
+env -u HARBOUR_SECURITY "$h" status --security "$work/other" --domain $domain --expect plant --timeout 3 >"$work/other.txt" 2>&1 && rc=0 || rc=$?
 check "an operator from another CA sees no plant" \
-  "$([[ $rc == 1 ]] && ! grep -q "^  plant" "$work/other.txt" && echo 1 || echo 0)" "exit $rc: $(head -1 "$work/other.txt")"
-"$h" campaign --attach --security "$work/other" --domain $domain --headings 0 --db "$work/other.db" \
+  "$([[ $rc == 1 ]] && ! grep -q "^  plant" "$work/other.txt" && echo 1 || echo 0)" "exit $rc: $(grep "^domain" "$work/other.txt" | head -1)"
+env -u HARBOUR_SECURITY "$h" campaign --attach --security "$work/other" --domain $domain --headings 0 --db "$work/other.db" \
   --attach-timeout 3 --quiet >"$work/other-campaign.txt" 2>&1 && rc=0 || rc=$?
 check "an operator from another CA cannot start a run" \
   "$([[ $rc != 0 ]] && grep -q "a plant" "$work/other-campaign.txt" && echo 1 || echo 0)" \
