@@ -1,5 +1,5 @@
 # The fault matrix: each process of a deployment killed or frozen at start-up, mid-run and
-# between runs, lockstep and real time, one case per DDS domain (110–139, 181–199), real
+# between runs, lockstep and real time, one case per DDS domain (domain_ranges in the source), real
 # processes on loopback. Children always reaped.
 harbour_add_test(fault_matrix_test SOURCES fault_matrix_test.cpp
   DEPS harbour::dds harbour::ann harbour::test_common nlohmann_json::nlohmann_json

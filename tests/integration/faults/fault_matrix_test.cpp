@@ -1,7 +1,7 @@
 // The fault matrix (docs/reliability.md): every process of a deployment — plant, pilot,
 // controller, wave provider, logger, nav, dashboard — killed (SIGKILL) or frozen (SIGSTOP, then
 // SIGCONT after 1 s) at start-up, mid-run and between runs, in lockstep and in real time, each
-// case on a DDS domain of its own (110–139, 181–199) with real processes on loopback and a
+// case on a DDS domain of its own (domain_ranges below) with real processes on loopback and a
 // test-side participant playing the CLI. Each case asserts its stated behaviour and prints one
 // "matrix |" line with what happened and how long it took; every child is reaped on every path.
 
@@ -21,8 +21,10 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace dds = harbour::dds;
@@ -731,13 +733,26 @@ TEST_P(fault_matrix, stated_behaviour_holds)
     }
 }
 
+// One domain per case, none shared with another test file: ctest runs neighbouring cases side by
+// side. tests/unit/domains reads these ranges beside every other file's literals.
+constexpr std::array<std::pair<int, int>, 6> domain_ranges{
+    {{100, 127}, {131, 139}, {161, 169}, {171, 176}, {180, 199}, {30, 35}}};
+
 std::vector<fault_case> all_cases()
 {
     std::vector<fault_case> out;
-    int next = 0;
-    const auto domain = [&next] {
-        const int i = next++;
-        return i < 30 ? 110 + i : 181 + (i - 30) % 19;
+    std::size_t range = 0;
+    int next = domain_ranges[0].first;
+    const auto domain = [&] {
+        while (range < domain_ranges.size() && next > domain_ranges[range].second) {
+            if (++range < domain_ranges.size()) {
+                next = domain_ranges[range].first;
+            }
+        }
+        if (range == domain_ranges.size()) {
+            throw std::logic_error("fault matrix: more cases than domains in domain_ranges");
+        }
+        return next++;
     };
     for (const mode m : {mode::lockstep, mode::realtime}) {
         for (const process p : {process::plant, process::pilot, process::controller, process::wave,

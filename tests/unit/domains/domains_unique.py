@@ -23,6 +23,10 @@ PATTERNS = [
     re.compile(r'\bdomain\s*=\s*(\d+)\b'),
     re.compile(r'\bDOMAIN\s*=\s*(\d+)\b'),
 ]
+# A file that computes its ids (one per case of a matrix) names the ranges it draws from:
+# `domain_ranges{{{100, 127}, {131, 139}}}` (inclusive pairs).
+RANGES = re.compile(r"domain_ranges\s*\{\s*(\{.*?\})\s*\};", re.S)
+PAIR = re.compile(r"\{\s*(\d+)\s*,\s*(\d+)\s*\}")
 SUFFIXES = {".cpp", ".hpp", ".sh", ".py", ".js", ".mjs", ".txt"}
 MAX_DOMAIN = 232
 
@@ -42,6 +46,12 @@ def domains_in(path: pathlib.Path) -> dict[int, int]:
             if d <= MAX_DOMAIN:
                 line = text.count("\n", 0, m.start(1)) + 1
                 found[d] = min(found.get(d, line), line)
+    for m in RANGES.finditer(text):
+        line = text.count("\n", 0, m.start(1)) + 1
+        for p in PAIR.finditer(m.group(1)):
+            for d in range(int(p.group(1)), int(p.group(2)) + 1):
+                if d <= MAX_DOMAIN:
+                    found[d] = min(found.get(d, line), line)
     return found
 
 
