@@ -22,6 +22,7 @@
 #include "harbour/logstore/reader.hpp"
 #include "harbour/logstore/records.hpp"
 #include "harbour/scenario/scenario.hpp"
+#include "harbour/trainer/retrain.hpp"
 #include "harbour/trainer/training.hpp"
 
 #include <cxxopts.hpp>
@@ -97,12 +98,6 @@ const char* const epilogue
       "docked runs), with the labels added and the training errors.\n"
       "Exit status: 0 every round ran, 2 bad input, 1 a round could not be flown (a child died, "
       "runs never flew or were ABORTED) or a training failed.\n";
-
-// A number in the input model's training record, else `fallback`.
-double recorded(const json& j, const char* key, double fallback)
-{
-    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
-}
 
 improve_options parse_options(int argc, char** argv)
 {
@@ -241,49 +236,53 @@ improve_options parse_options(int argc, char** argv)
     o.start_model = ann::load_model(o.model);
     o.features = ann::feature_set_from_string(
         args.count("features") ? cli::single_flag(args, "features") : o.start_model.feature_set);
-    const json& t = o.start_model.training;
-    const json split = o.start_model.provenance.value("split", json::object());
-    auto& f = o.fit;
-    const auto integer = [&](const char* flag, double fallback, long long lo, long long hi) {
-        if (args.count(flag)) {
-            return hc::parse_integer(
-                cli::single_flag(args, flag), std::string("--") + flag, lo, hi);
-        }
-        return static_cast<long long>(std::llround(fallback));
-    };
-    f.arch.layers = static_cast<int>(integer("layers", recorded(t, "hidden_layers", 5), 1, 100));
-    f.arch.width = static_cast<int>(integer("width", recorded(t, "width", 15), 1, 100000));
-    const std::string activation = args.count("activation")
-        ? cli::single_flag(args, "activation")
-        : (t.is_object() && t.contains("activation") && t["activation"].is_string()
-                ? t["activation"].get<std::string>()
-                : std::string("relu"));
-    try {
-        f.arch.hidden = ann::activation_from_string(activation);
-    } catch (const input_error& e) {
-        throw input_error(std::string("--activation: ") + e.what());
+    // Its successors are trained the way it was (harbour-trainer --like does the same), each
+    // flag overriding one recorded value; a flagged activation replaces a recorded one unread.
+    json training = o.start_model.training;
+    if (args.count("activation") && training.is_object()) {
+        training.erase("activation");
     }
-    f.train.epochs = static_cast<int>(integer("epochs", recorded(t, "epochs", 5000), 1, 10000000));
-    f.train.batch_size
-        = static_cast<int>(integer("batch-size", recorded(t, "batch_size", 200), 1, 1000000));
-    f.train.alpha = cli::number_flag(args, "alpha", recorded(t, "alpha", 1e-4));
+    try {
+        o.fit = harbour::trainer::recorded_request(training, o.start_model.provenance);
+    } catch (const input_error& e) {
+        throw input_error("--model " + o.model + ": its recorded training: " + e.what());
+    }
+    auto& f = o.fit;
+    const auto integer = [&](const char* flag, int& field, long long lo, long long hi) {
+        if (args.count(flag)) {
+            field = static_cast<int>(
+                hc::parse_integer(cli::single_flag(args, flag), std::string("--") + flag, lo, hi));
+        }
+    };
+    integer("layers", f.arch.layers, 1, 100);
+    integer("width", f.arch.width, 1, 100000);
+    if (args.count("activation")) {
+        try {
+            f.arch.hidden = ann::activation_from_string(cli::single_flag(args, "activation"));
+        } catch (const input_error& e) {
+            throw input_error(std::string("--activation: ") + e.what());
+        }
+    }
+    integer("epochs", f.train.epochs, 1, 10000000);
+    integer("batch-size", f.train.batch_size, 1, 1000000);
+    f.train.alpha = cli::number_flag(args, "alpha", f.train.alpha);
     if (!(f.train.alpha >= 0.0)) {
         throw input_error("--alpha must be ≥ 0");
     }
     f.train.adam.learning_rate
-        = cli::number_flag(args, "learning-rate", recorded(t, "learning_rate", 1e-3));
+        = cli::number_flag(args, "learning-rate", f.train.adam.learning_rate);
     if (!(f.train.adam.learning_rate > 0.0)) {
         throw input_error("--learning-rate must be > 0");
     }
-    const auto seed = static_cast<std::uint64_t>(integer("seed",
-        recorded(o.start_model.provenance, "seed", 0), 0, std::numeric_limits<long long>::max()));
-    f.train.seed = seed;
-    f.split.seed = seed;
-    f.split.kind = ds::split_kind::random;
-    f.split.test_fraction
-        = cli::number_flag(args, "test-fraction", recorded(split, "test_fraction", 0.25));
-    f.split.validation_fraction = cli::number_flag(
-        args, "validation-fraction", recorded(split, "validation_fraction", 0.1));
+    if (args.count("seed")) {
+        const auto seed = static_cast<std::uint64_t>(hc::parse_integer(
+            cli::single_flag(args, "seed"), "--seed", 0, std::numeric_limits<long long>::max()));
+        f.train.seed = seed;
+        f.split.seed = seed;
+    }
+    f.split.test_fraction = cli::number_flag(args, "test-fraction", f.split.test_fraction);
+    f.split.validation_fraction
+        = cli::number_flag(args, "validation-fraction", f.split.validation_fraction);
     if (!(f.split.test_fraction > 0.0 && f.split.test_fraction < 1.0)) {
         throw input_error("--test-fraction: must be in (0, 1)");
     }

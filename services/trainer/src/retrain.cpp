@@ -65,8 +65,12 @@ double recorded(const json& j, const char* key, double fallback)
 
 fit_request recorded_request(const ann::model& m)
 {
-    const json& t = m.training;
-    const json split = m.provenance.value("split", json::object());
+    return recorded_request(m.training, m.provenance);
+}
+
+fit_request recorded_request(const json& t, const json& provenance)
+{
+    const json split = provenance.is_object() ? provenance.value("split", json::object()) : json();
     fit_request f;
     f.arch.layers = static_cast<int>(std::llround(recorded(t, "hidden_layers", 5)));
     f.arch.width = static_cast<int>(std::llround(recorded(t, "width", 15)));
@@ -77,7 +81,7 @@ fit_request recorded_request(const ann::model& m)
     f.train.batch_size = static_cast<int>(std::llround(recorded(t, "batch_size", 200)));
     f.train.alpha = recorded(t, "alpha", 1e-4);
     f.train.adam.learning_rate = recorded(t, "learning_rate", 1e-3);
-    const auto seed = static_cast<std::uint64_t>(std::llround(recorded(m.provenance, "seed", 0)));
+    const auto seed = static_cast<std::uint64_t>(std::llround(recorded(provenance, "seed", 0)));
     f.train.seed = seed;
     f.split.seed = seed;
     f.split.kind = dataset::split_kind::random;

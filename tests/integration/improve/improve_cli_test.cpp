@@ -32,6 +32,7 @@ using harbour::test::lines;
 using harbour::test::slurp;
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
+using ::testing::Not;
 using json = nlohmann::json;
 
 const fs::path out_dir = HARBOUR_TEST_OUT_DIR;
@@ -263,6 +264,26 @@ TEST_F(improve_cli, bad_flags_are_one_line_exit_2)
         EXPECT_THAT(r.err, HasSubstr("harbour improve: ")) << describe(r);
     }
     EXPECT_FALSE(fs::exists("x.json"));
+
+    // A model whose training record names an activation no trainer knows: refused, naming it,
+    // unless --activation replaces it.
+    nlohmann::json j;
+    std::ifstream(model) >> j;
+    j["training"]["activation"] = "swish";
+    const fs::path odd = dir / "odd-activation.json";
+    std::ofstream(odd) << j.dump();
+    const std::vector<std::string> with_odd
+        = {"improve", "--model", odd.string(), "--starts", "random:4", "--db", log.string(),
+            "--out", "x.json", "--rounds", "1", "--domain", "159", "--epochs", "many"};
+    const auto r = harbour(with_odd, 20);
+    EXPECT_EQ(r.status, 2) << describe(r);
+    EXPECT_THAT(r.err, HasSubstr("swish")) << describe(r);
+    auto replaced = with_odd;
+    replaced.insert(replaced.end(), {"--activation", "relu"});
+    const auto r2 = harbour(replaced, 20);
+    EXPECT_EQ(r2.status, 2) << describe(r2);
+    EXPECT_THAT(r2.err, HasSubstr("--epochs")) << describe(r2); // got past the activation
+    EXPECT_THAT(r2.err, Not(HasSubstr("swish"))) << describe(r2);
 }
 
 } // namespace

@@ -232,3 +232,21 @@ TEST(recorded_request, a_successor_is_trained_the_way_its_model_was)
     EXPECT_EQ(f.train.seed, 42u);
     EXPECT_DOUBLE_EQ(f.split.test_fraction, 0.3);
 }
+
+TEST(recorded_request, an_empty_record_takes_the_defaults_and_a_bad_activation_is_named)
+{
+    const auto f = tr::recorded_request(nlohmann::json(), nlohmann::json());
+    EXPECT_EQ(f.arch.layers, 5);
+    EXPECT_EQ(f.arch.width, 15);
+    EXPECT_EQ(f.train.epochs, 5000);
+    EXPECT_DOUBLE_EQ(f.split.test_fraction, 0.25);
+    const nlohmann::json tanh_record{{"activation", "tanh"}, {"epochs", 12}};
+    EXPECT_EQ(tr::recorded_request(tanh_record, nlohmann::json()).arch.hidden,
+        harbour::ann::activation::tanh);
+    try {
+        (void)tr::recorded_request(nlohmann::json{{"activation", "swish"}}, nlohmann::json());
+        ADD_FAILURE() << "an unknown recorded activation was taken";
+    } catch (const harbour::common::input_error& e) {
+        EXPECT_NE(std::string(e.what()).find("swish"), std::string::npos) << e.what();
+    }
+}

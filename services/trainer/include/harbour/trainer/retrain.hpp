@@ -48,7 +48,10 @@ retrain_result retrain(const retrain_request& r, const ann::model* previous,
 
 // The hyper-parameters recorded in a model file (architecture, epochs, batch size, alpha,
 // learning rate, seed, split fractions), for training its successors the same way; what the
-// record lacks takes harbour train's defaults.
+// record lacks takes harbour train's defaults. An unknown recorded activation is an input_error
+// naming it.
 fit_request recorded_request(const ann::model& m);
+// The same from the two records themselves (a model's `training` and `provenance`).
+fit_request recorded_request(const nlohmann::json& training, const nlohmann::json& provenance);
 
 } // namespace harbour::trainer
