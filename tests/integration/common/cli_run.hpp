@@ -13,8 +13,11 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <system_error>
 #include <unistd.h>
@@ -145,5 +148,81 @@ inline cli_result run_shell(const std::string& cmd)
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return r;
 }
+
+// `exit N` with both streams, for a failed check's message.
+inline std::string describe(const cli_result& r)
+{
+    return "exit " + std::to_string(r.status) + "\nstdout:\n" + r.out + "\nstderr:\n" + r.err;
+}
+
+// Files a suite builds once per build tree (a campaign log, a model trained on it) and shares
+// between its tests, which ctest runs in processes of their own, side by side: the first to come
+// builds them under an exclusive lock, the others wait for it and reuse them. A stamp of the
+// binaries that make them (size and mtime) makes a rebuilt binary rebuild them.
+//
+//     built_once once(dir, bin_dir, {"harbour", "harbour-plant"}, {db, model});
+//     if (once.stale()) { once.clear(); ... build db and model ...; once.done(); }
+class built_once {
+public:
+    built_once(const std::filesystem::path& dir, const std::filesystem::path& bin_dir,
+        std::initializer_list<const char*> makers, std::vector<std::filesystem::path> files)
+        : dir_(dir)
+        , files_(std::move(files))
+    {
+        std::filesystem::create_directories(dir_);
+        const auto lock_file = dir_.parent_path() / (dir_.filename().string() + ".lock");
+        fd_ = ::open(lock_file.c_str(), O_CREAT | O_RDWR, 0644);
+        EXPECT_GE(fd_, 0) << lock_file;
+        if (fd_ >= 0) {
+            EXPECT_EQ(::flock(fd_, LOCK_EX), 0) << lock_file;
+        }
+        for (const char* exe : makers) {
+            struct stat st { };
+            const auto p = bin_dir / exe;
+            ::stat(p.c_str(), &st);
+            stamp_ += std::string(exe) + " " + std::to_string(st.st_size) + " "
+                + std::to_string(st.st_mtim.tv_sec) + "\n";
+        }
+    }
+    built_once(const built_once&) = delete;
+    built_once& operator=(const built_once&) = delete;
+    ~built_once()
+    {
+        if (fd_ >= 0) {
+            ::flock(fd_, LOCK_UN);
+            ::close(fd_);
+        }
+    }
+
+    // Whether the files must be (re)built: one is missing, or a maker changed since done().
+    bool stale() const
+    {
+        for (const auto& f : files_) {
+            if (!std::filesystem::exists(f)) {
+                return true;
+            }
+        }
+        return slurp(dir_ / "stamp") != stamp_;
+    }
+    // Removes the files (a log with its -wal and -shm) and the stamp.
+    void clear() const
+    {
+        std::error_code ec;
+        for (const auto& f : files_) {
+            for (const char* ext : {"", "-wal", "-shm"}) {
+                std::filesystem::remove(f.string() + ext, ec);
+            }
+        }
+        std::filesystem::remove(dir_ / "stamp", ec);
+    }
+    // The files are built: the stamp says by which binaries.
+    void done() const { std::ofstream(dir_ / "stamp") << stamp_; }
+
+private:
+    std::filesystem::path dir_;
+    std::vector<std::filesystem::path> files_;
+    std::string stamp_;
+    int fd_ = -1;
+};
 
 } // namespace harbour::test

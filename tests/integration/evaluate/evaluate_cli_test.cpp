@@ -18,14 +18,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
 #include <string>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -34,8 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace sc = harbour::scenario;
 using harbour::test::cli_result;
+using harbour::test::describe;
 using harbour::test::lines;
-using harbour::test::slurp;
 using ::testing::HasSubstr;
 using json = nlohmann::json;
 
@@ -48,11 +45,6 @@ cli_result harbour(const std::vector<std::string>& args, int wall_s = 50)
     const fs::path base
         = out_dir / ("cmd-" + std::to_string(::getpid()) + "-" + std::to_string(++serial));
     return harbour::test::run_with_timeout(HARBOUR_BIN, args, wall_s, base);
-}
-
-std::string describe(const cli_result& r)
-{
-    return "exit " + std::to_string(r.status) + "\nstdout:\n" + r.out + "\nstderr:\n" + r.err;
 }
 
 // The last line of stdout as JSON (null when there is none or it is not JSON).
@@ -74,25 +66,10 @@ protected:
         dir = out_dir / "fixture";
         db = dir / "calm.db";
         model = dir / "calm.json";
-        fs::create_directories(dir);
-        const int lock = ::open((out_dir / "fixture.lock").c_str(), O_CREAT | O_RDWR, 0644);
-        ASSERT_GE(lock, 0);
-        ASSERT_EQ(::flock(lock, LOCK_EX), 0);
-        std::string stamp;
-        for (const char* exe : {"harbour", "harbour-plant", "harbour-pilot", "harbour-logger"}) {
-            struct stat st { };
-            const auto p = fs::path(HARBOUR_BIN).parent_path() / exe;
-            ::stat(p.c_str(), &st);
-            stamp += std::string(exe) + " " + std::to_string(st.st_size) + " "
-                + std::to_string(st.st_mtim.tv_sec) + "\n";
-        }
-        if (slurp(dir / "stamp") != stamp || !fs::exists(model)) {
-            std::error_code ec;
-            for (const char* ext : {"", "-wal", "-shm"}) {
-                fs::remove(db.string() + ext, ec);
-            }
-            fs::remove(model, ec);
-            fs::remove(dir / "stamp", ec);
+        harbour::test::built_once once(dir, fs::path(HARBOUR_BIN).parent_path(),
+            {"harbour", "harbour-plant", "harbour-pilot", "harbour-logger"}, {db, model});
+        if (once.stale()) {
+            once.clear();
             const auto c = harbour({"campaign", "--conditions", "calm", "--headings", "-60:60:30",
                                        "--db", db.string(), "--quiet", "--domain", "149"},
                 50);
@@ -104,10 +81,8 @@ protected:
                     50);
             ASSERT_EQ(t.status, 0) << describe(t);
             ASSERT_THAT(t.out, HasSubstr(", 5 runs,")) << describe(t);
-            std::ofstream(dir / "stamp") << stamp;
+            once.done();
         }
-        ::flock(lock, LOCK_UN);
-        ::close(lock);
     }
 
     void SetUp() override
