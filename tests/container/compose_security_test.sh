@@ -9,7 +9,8 @@
 # on the host network, domain 222:
 #   - every service of the sim profile comes up secured, each as its own role, and the one-shot
 #     campaign job (as operator) docks every run;
-#   - a secured operator in another container sees plant, pilot, wave provider and logger;
+#   - a secured operator in another container sees plant, pilot, wave provider and logger, and
+#     each service's health check (`harbour status` as operator) passes;
 #   - an unsecured participant sees no process at all;
 #   - an operator whose identity comes from another CA sees no plant and cannot start a run;
 #   - the log volume holds exactly the campaign's runs;
@@ -64,6 +65,15 @@ podman run --rm --network host -v "$work/sec:/etc/harbour/security:ro" \
 check "a secured operator in another container sees plant, pilot, wave provider and logger" "$ok" \
   "$(head -1 "$work/status.txt")"
 [[ $ok == 1 ]] || cat "$work/status.txt"
+
+# The health checks join as operator too: run each once (podman runs them on a timer only where
+# systemd is there).
+unhealthy=()
+for svc in logger plant wave pilot; do
+  podman healthcheck run "$(compose --profile sim ps -q "$svc")" >/dev/null 2>&1 || unhealthy+=("$svc")
+done
+check "every service's health check passes secured" "$([[ ${#unhealthy[@]} == 0 ]] && echo 1 || echo 0)" \
+  "${unhealthy[*]:-logger, plant, wave, pilot healthy}"
 
 # Outsiders, from the host: no security at all, and a certificate from another CA.
 # (HARBOUR_SECURITY is exported for compose: the outsiders must not inherit it.)
