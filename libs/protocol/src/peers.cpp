@@ -164,6 +164,15 @@ liveness peer_table::status(const peer_id& id) const
     return alive.value_or(true) ? liveness::alive : liveness::not_alive;
 }
 
+liveness peer_table::presence_status(const peer_id& id) const
+{
+    const auto alive = alive_of(id);
+    if (!alive) {
+        return liveness::gone;
+    }
+    return *alive ? liveness::alive : liveness::not_alive;
+}
+
 std::vector<peer_id> peer_table::stalled() const
 {
     std::vector<peer_id> out;

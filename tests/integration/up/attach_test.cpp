@@ -1,10 +1,14 @@
 // Driving processes someone else started: `harbour up` runs plant, pilot and logger on domain 96;
 // `harbour status` lists them and checks them, `harbour campaign --attach` flies runs through
 // them and starts nothing, and a second attached campaign numbers its runs after the first's.
-// Without the processes, --attach says what is missing and exits 1. Every child is reaped.
+// Without the processes, --attach says what is missing and exits 1. The shipped learn.toml
+// (domain 98) improves a controller while it flies: harbour-trainer retrains on the shadow pilot's
+// labels after the runs of one attached campaign, the controller takes the model, the next
+// campaign is flown with it and counted for it. Every child is reaped.
 
 #include "cli_run.hpp"
 #include "harbour/launch/process.hpp"
+#include "harbour/logstore/models.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +17,7 @@
 #include <fstream>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -109,6 +114,116 @@ TEST(attach, without_the_processes_it_says_what_is_missing)
         {"campaign", "--attach", "--db", (dir / "x.db").string()}, 30, dir / "cli");
     EXPECT_EQ(d.status, 2) << d.err;
     EXPECT_NE(d.err.find("--attach: give the --domain"), std::string::npos) << d.err;
+    fs::remove_all(dir);
+}
+
+// `text` with every `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to)
+{
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+        text.replace(at, from.size(), to);
+    }
+    return text;
+}
+
+TEST(attach, the_shipped_learn_launch_file_improves_the_controller_while_it_flies)
+{
+    const fs::path dir
+        = fs::temp_directory_path() / ("harbour-learn-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path base = dir / "cli";
+    const std::string db = (dir / "live.db").string();
+    const std::string m0 = (dir / "m0.json").string();
+    const auto cli = [&](std::vector<std::string> args, int wall_s) {
+        return harbour::test::run_with_timeout(bin + "/harbour", args, wall_s, base);
+    };
+    // The demonstrations and a first, small network trained on them.
+    auto r = cli({"campaign", "--conditions", "calm", "--headings", "-60:60:30", "--db", db,
+                     "--quiet", "--domain", "98"},
+        60);
+    ASSERT_EQ(r.status, 0) << harbour::test::describe(r);
+    r = cli({"train", "--db", db, "--condition", "calm", "--epochs", "200", "--layers", "2",
+                "--width", "12", "--seed", "1", "--out", m0, "--quiet"},
+        60);
+    ASSERT_EQ(r.status, 0) << harbour::test::describe(r);
+
+    // The shipped file on this test's domain and files, retraining after every 4 runs.
+    std::string text
+        = harbour::test::slurp(fs::path(HARBOUR_SOURCE_DIR) / "deploy/launch/learn.toml");
+    ASSERT_NE(text.find("${env:HARBOUR_MODEL}"), std::string::npos);
+    text = replaced(text, "\"42\"", "\"98\"");
+    text = replaced(text, "${env:HARBOUR_MODEL}", m0);
+    text = replaced(text, "${env:HARBOUR_LOG}", db);
+    text = replaced(text, "\"--every\", \"16\"", "\"--every\", \"4\"");
+    text = replaced(text, "\"learned\"", "\"" + (dir / "learned").string() + "\"");
+    const std::string launch = (dir / "learn.toml").string();
+    std::ofstream(launch) << text;
+    std::mutex m;
+    std::string up_out;
+    hl::process up(hl::process_spec{"up", bin + "/harbour", {"up", launch}, {}},
+        [&](const std::string&, bool, const std::string& line) {
+            std::lock_guard lock(m);
+            up_out += line + "\n";
+        });
+    const auto said = [&] {
+        std::lock_guard lock(m);
+        return up_out;
+    };
+    const auto count_of = [&](const std::string& needle) {
+        const std::string out = said();
+        std::size_t n = 0;
+        for (auto at = out.find(needle); at != std::string::npos; at = out.find(needle, at + 1)) {
+            ++n;
+        }
+        return n;
+    };
+    // The trainer is seen alive although none of a status client's endpoints meets its own.
+    r = cli({"status", "--domain", "98", "--expect", "plant,controller,pilot,logger,trainer",
+                "--timeout", "20"},
+        40);
+    ASSERT_EQ(r.status, 0) << harbour::test::describe(r) << said();
+
+    // Round 1 with the first network; its four runs make the trainer retrain and publish v1.
+    r = cli({"campaign", "--attach", "--domain", "98", "--db", db, "--conditions", "calm",
+                "--starts", "random:4:1", "--quiet"},
+        120);
+    EXPECT_NE(r.out.find("of 4 docked"), std::string::npos) << harbour::test::describe(r);
+    // The controller announces the model it took (harbour status prints the model in force).
+    bool taken = false;
+    for (int i = 0; i < 30 && !taken; ++i) {
+        r = cli({"status", "--domain", "98", "--expect", "controller", "--timeout", "2"}, 20);
+        taken = r.out.find("model live v1") != std::string::npos;
+        if (!taken) {
+            std::this_thread::sleep_for(1s); // the training runs for a few seconds
+        }
+    }
+    ASSERT_TRUE(taken) << r.out << said();
+    EXPECT_EQ(count_of("'live' v1: 9 runs"), 1u) << said();
+
+    // Round 2 is flown with v1 and counted for it.
+    r = cli({"campaign", "--attach", "--domain", "98", "--db", db, "--conditions", "calm",
+                "--starts", "random:4:2", "--quiet"},
+        120);
+    EXPECT_NE(r.out.find("of 4 docked"), std::string::npos) << harbour::test::describe(r);
+    for (int i = 0; i < 100 && count_of("'live' v1 flew ") < 4; ++i) {
+        std::this_thread::sleep_for(100ms); // the verdicts reach the trainer as RunEvents
+    }
+    EXPECT_EQ(count_of("'live' v1 flew "), 4u) << said();
+    EXPECT_TRUE(up.running()) << said();
+
+    up.signal(SIGINT);
+    const auto how = up.wait_for(15s);
+    ASSERT_TRUE(how.has_value());
+    EXPECT_TRUE(how->success()) << how->describe() << said();
+    const auto rows = harbour::logstore::model_registry(db).all();
+    ASSERT_GE(rows.size(), 1u) << said();
+    EXPECT_EQ(rows[0].model_id, "live");
+    EXPECT_EQ(rows[0].version, 1);
+    EXPECT_TRUE(rows[0].published);
+    EXPECT_EQ(rows[0].runs, 9);
+    EXPECT_EQ(rows[0].flown, 4);
+    EXPECT_TRUE(fs::exists(rows[0].file)) << rows[0].file;
     fs::remove_all(dir);
 }
 

@@ -412,3 +412,18 @@ TEST(peer_table, a_link_needs_both_sides_and_the_check_says_what_is_missing)
     EXPECT_EQ(w.table.status(w.logger), hp::liveness::gone);
     EXPECT_EQ(w.table.describe(w.logger), "logger 'logger'");
 }
+
+TEST(peer_table, a_peer_that_shares_no_endpoint_is_judged_by_its_presence)
+{
+    world w;
+    // A trainer reads RunEvents and writes models: none of a status client's endpoints meets it.
+    const hp::peer_id trainer = make_id(9);
+    w.table.announce(w.announce(trainer, hp::role::trainer, "trainer"));
+    EXPECT_EQ(w.table.status(trainer), hp::liveness::gone);
+    EXPECT_EQ(w.table.presence_status(trainer), hp::liveness::alive);
+    w.table.set_alive(trainer, false); // stopped: its Presence writer's lease ran out
+    EXPECT_EQ(w.table.presence_status(trainer), hp::liveness::not_alive);
+    w.table.set_alive(trainer, true);
+    w.table.remove(trainer); // its Presence disposed: it left
+    EXPECT_EQ(w.table.presence_status(trainer), hp::liveness::gone);
+}

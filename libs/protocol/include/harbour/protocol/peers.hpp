@@ -123,6 +123,10 @@ public:
     // A participant a run relies on: alive, announced but not alive (stalled or dying), or gone
     // (no endpoint of ours is matched with it any more).
     liveness status(const peer_id& id) const;
+    // The same from the peer's Presence alone: alive or not alive while it is announced, gone
+    // once it left. For an observer that may share no data endpoint with the peer (`harbour
+    // status` and a trainer, which only reads RunEvents and writes models).
+    liveness presence_status(const peer_id& id) const;
     // Announced participants that are not alive but still matched with one of our endpoints
     // (stopped, hung, or dead and not yet timed out by DDS), leaving out monitors (best effort:
     // they never hold a writer back). Their reliable readers hold our writers' histories.
