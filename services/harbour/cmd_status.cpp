@@ -105,17 +105,14 @@ int run_status(int argc, char** argv)
     harbour::client::client_node client(co);
     client.start();
     auto& peers = client.presence().peers();
-    // A peer none of whose endpoints meets ours (a trainer) is judged by its Presence alone.
-    const auto liveness_of = [&](const hp::peer_id& id) {
-        const auto l = peers.status(id);
-        return l == hp::liveness::gone ? peers.presence_status(id) : l;
-    };
+    // Every process is judged by its Presence alone: some share no endpoint with ours (a trainer
+    // reads RunEvents and writes models), so peer_table::status would call them gone.
     const auto alive_match = [&](const std::string& want) {
         hp::role r{};
         const bool is_role = hp::role_from_name(want, r);
         for (const auto& p : peers.peers()) {
             const bool named = p.name == want || (is_role && (p.roles & hp::role_bit(r)) != 0);
-            if (named && liveness_of(p.id) == hp::liveness::alive) {
+            if (named && peers.presence_status(p.id) == hp::liveness::alive) {
                 return true;
             }
         }
@@ -138,7 +135,7 @@ int run_status(int argc, char** argv)
 
     std::printf("domain %d: %zu processes\n", static_cast<int>(domain), peers.peers().size());
     for (const auto& p : peers.peers()) {
-        const auto l = liveness_of(p.id);
+        const auto l = peers.presence_status(p.id);
         // A commander with a network: the model in force, so a published update can be seen taken.
         const std::string model = p.model_id.empty()
             ? std::string()
