@@ -28,6 +28,40 @@ namespace {
 
 const std::string bin = HARBOUR_BIN_DIR;
 
+// `harbour up FILE` as a child, its (already prefixed) output collected.
+class up_run {
+public:
+    explicit up_run(const std::string& launch)
+        : process_(hl::process_spec{"up", bin + "/harbour", {"up", launch}, {}},
+            [this](const std::string&, bool, const std::string& line) {
+                std::lock_guard lock(m_);
+                out_ += line + "\n";
+            })
+    {
+    }
+    hl::process& process() { return process_; }
+    std::string output()
+    {
+        std::lock_guard lock(m_);
+        return out_;
+    }
+    // How often `needle` occurs in the output so far.
+    std::size_t count(const std::string& needle)
+    {
+        const std::string out = output();
+        std::size_t n = 0;
+        for (auto at = out.find(needle); at != std::string::npos; at = out.find(needle, at + 1)) {
+            ++n;
+        }
+        return n;
+    }
+
+private:
+    std::mutex m_;
+    std::string out_;
+    hl::process process_; // last: stopped (and its reader joined) before the buffer goes
+};
+
 TEST(attach, campaign_and_status_drive_and_see_processes_harbour_up_started)
 {
     const fs::path dir
@@ -45,13 +79,8 @@ TEST(attach, campaign_and_status_drive_and_see_processes_harbour_up_started)
            "args = [\"--domain\", \"96\", \"--wait-for\", \"logger\"]\n\n"
            "[[process]]\nname = \"pilot\"\nexecutable = \"harbour-pilot\"\n"
            "args = [\"--domain\", \"96\"]\n";
-    std::mutex m;
-    std::string up_out;
-    hl::process up(hl::process_spec{"up", bin + "/harbour", {"up", launch}, {}},
-        [&](const std::string&, bool, const std::string& line) {
-            std::lock_guard lock(m);
-            up_out += line + "\n";
-        });
+    up_run running(launch);
+    hl::process& up = running.process();
     const fs::path base = dir / "cli";
 
     // status as a health check: it returns as soon as all three are there and alive.
@@ -159,30 +188,13 @@ TEST(attach, the_shipped_learn_launch_file_improves_the_controller_while_it_flie
     text = replaced(text, "\"learned\"", "\"" + (dir / "learned").string() + "\"");
     const std::string launch = (dir / "learn.toml").string();
     std::ofstream(launch) << text;
-    std::mutex m;
-    std::string up_out;
-    hl::process up(hl::process_spec{"up", bin + "/harbour", {"up", launch}, {}},
-        [&](const std::string&, bool, const std::string& line) {
-            std::lock_guard lock(m);
-            up_out += line + "\n";
-        });
-    const auto said = [&] {
-        std::lock_guard lock(m);
-        return up_out;
-    };
-    const auto count_of = [&](const std::string& needle) {
-        const std::string out = said();
-        std::size_t n = 0;
-        for (auto at = out.find(needle); at != std::string::npos; at = out.find(needle, at + 1)) {
-            ++n;
-        }
-        return n;
-    };
+    up_run running(launch);
+    hl::process& up = running.process();
     // The trainer is seen alive although none of a status client's endpoints meets its own.
     r = cli({"status", "--domain", "98", "--expect", "plant,controller,pilot,logger,trainer",
                 "--timeout", "20"},
         40);
-    ASSERT_EQ(r.status, 0) << harbour::test::describe(r) << said();
+    ASSERT_EQ(r.status, 0) << harbour::test::describe(r) << running.output();
 
     // Round 1 with the first network; its four runs make the trainer retrain and publish v1.
     r = cli({"campaign", "--attach", "--domain", "98", "--db", db, "--conditions", "calm",
@@ -198,26 +210,26 @@ TEST(attach, the_shipped_learn_launch_file_improves_the_controller_while_it_flie
             std::this_thread::sleep_for(1s); // the training runs for a few seconds
         }
     }
-    ASSERT_TRUE(taken) << r.out << said();
-    EXPECT_EQ(count_of("'live' v1: 9 runs"), 1u) << said();
+    ASSERT_TRUE(taken) << r.out << running.output();
+    EXPECT_EQ(running.count("'live' v1: 9 runs"), 1u) << running.output();
 
     // Round 2 is flown with v1 and counted for it.
     r = cli({"campaign", "--attach", "--domain", "98", "--db", db, "--conditions", "calm",
                 "--starts", "random:4:2", "--quiet"},
         120);
     EXPECT_NE(r.out.find("of 4 docked"), std::string::npos) << harbour::test::describe(r);
-    for (int i = 0; i < 100 && count_of("'live' v1 flew ") < 4; ++i) {
+    for (int i = 0; i < 100 && running.count("'live' v1 flew ") < 4; ++i) {
         std::this_thread::sleep_for(100ms); // the verdicts reach the trainer as RunEvents
     }
-    EXPECT_EQ(count_of("'live' v1 flew "), 4u) << said();
-    EXPECT_TRUE(up.running()) << said();
+    EXPECT_EQ(running.count("'live' v1 flew "), 4u) << running.output();
+    EXPECT_TRUE(up.running()) << running.output();
 
     up.signal(SIGINT);
     const auto how = up.wait_for(15s);
     ASSERT_TRUE(how.has_value());
-    EXPECT_TRUE(how->success()) << how->describe() << said();
+    EXPECT_TRUE(how->success()) << how->describe() << running.output();
     const auto rows = harbour::logstore::model_registry(db).all();
-    ASSERT_GE(rows.size(), 1u) << said();
+    ASSERT_GE(rows.size(), 1u) << running.output();
     EXPECT_EQ(rows[0].model_id, "live");
     EXPECT_EQ(rows[0].version, 1);
     EXPECT_TRUE(rows[0].published);
