@@ -57,3 +57,44 @@ ensure_image() {
       || { tail -20 "$work/build.log"; check "the runtime image builds from the package" 0; exit 1; }
   fi
 }
+
+# The compose scripts' shared steps. Each script defines `project` and a `compose` function
+# (docker-compose -p "$project" -f deploy/compose/compose.yaml "$@") before calling them.
+
+# run_sim_campaign [LABEL]: `compose --profile sim up -d` (a check named "LABELcompose --profile
+# sim up -d"), then waits for the one-shot campaign job. Sets `start` (s since the epoch), `rc`
+# (the job's exit status, or "timeout" after 180 s) and `got` (its last "n of N docked" line);
+# its output is kept in $work/campaign.log.
+run_sim_campaign() {
+  local label=${1:-} campaign
+  start=$(date +%s)
+  compose --profile sim up -d >"$work/up.log" 2>&1 \
+    || { tail -20 "$work/up.log"; check "${label}compose --profile sim up -d" 0; exit 1; }
+  check "${label}compose --profile sim up -d" 1 "$(( $(date +%s) - start )) s"
+  campaign=$(compose --profile sim ps -q campaign)
+  rc=$(timeout 180 podman wait "$campaign" 2>/dev/null || echo timeout)
+  podman logs "$campaign" >"$work/campaign.log" 2>&1 || true
+  got=$(grep -E "of .* docked" "$work/campaign.log" | tail -1 || true)
+}
+
+# The project's log volume (docker-compose 1.29 names it with or without the dashes).
+log_volume() {
+  podman volume ls -q | grep "^${project//-/}_harbour-log$\|^${project}_harbour-log$" | head -1
+}
+
+# volume_runs VOLUME: `harbour runs --json` of the log in VOLUME, read from another container.
+volume_runs() {
+  podman run --rm --network host -v "$1:/data:ro" "$image" harbour runs --db /data/harbour.db \
+    --json 2>&1 || true
+}
+
+# check_down_leaves_nothing PROFILE_FLAGS...: `down -v` with those profiles, then no container
+# and no volume of the project may be left.
+check_down_leaves_nothing() {
+  local left vols
+  compose "$@" down -v --timeout 5 >"$work/down.log" 2>&1
+  left=$(podman ps -a --filter "label=com.docker.compose.project=$project" -q | wc -l)
+  vols=$(podman volume ls -q | grep -c "$project\|${project//-/}" || true)
+  check "down -v leaves no container and no volume" "$([[ $left == 0 && $vols == 0 ]] && echo 1 || echo 0)" \
+    "$left containers, $vols volumes"
+}

@@ -38,22 +38,16 @@ setup_podman --service
 ensure_image "$build"
 export HARBOUR_IMAGE=$image HARBOUR_DOMAIN=151 HARBOUR_HEADINGS=-60:60:30
 
-start=$(date +%s)
-compose --profile sim up -d >"$work/up.log" 2>&1 || { tail -20 "$work/up.log"; check "compose --profile sim up -d" 0; exit 1; }
-check "compose --profile sim up -d" 1 "$(( $(date +%s) - start )) s"
 # The campaign job ends by itself: its exit status is the campaign's.
-campaign=$(compose --profile sim ps -q campaign)
-rc=$(timeout 180 podman wait "$campaign" 2>/dev/null || echo timeout)
-podman logs "$campaign" >"$work/campaign.log" 2>&1 || true
-got=$(grep -E "of .* docked" "$work/campaign.log" | tail -1 || true)
+run_sim_campaign
 check "the campaign job attaches to the running processes and docks every run" "$([[ $rc == 0 && $got == "5 of 5 docked"* ]] && echo 1 || echo 0)" \
   "exit $rc after $(( $(date +%s) - start )) s: $got"
 [[ $rc == 0 ]] || { tail -20 "$work/campaign.log"; compose --profile sim logs --no-color --tail 10 >&2 || true; }
 check "it started no process of its own" "$(grep -q "attached to the processes on the domain (commander 'pilot')" "$work/campaign.log" && echo 1 || echo 0)"
 
 # The record is in the named volume: read it from another container on that volume.
-volume=$(podman volume ls -q | grep "^${project//-/}_harbour-log$\|^${project}_harbour-log$" | head -1)
-runs=$(podman run --rm --network host -v "$volume:/data:ro" "$image" harbour runs --db /data/harbour.db --json 2>&1 || true)
+volume=$(log_volume)
+runs=$(volume_runs "$volume")
 n_docked=$(printf '%s' "$runs" | grep -o '"outcome": *"DOCKED"' | wc -l)
 n_complete=$(printf '%s' "$runs" | grep -o '"complete": *true' | wc -l)
 check "the log volume holds the runs, docked and logged complete" "$([[ $n_docked == 5 && $n_complete == 5 ]] && echo 1 || echo 0)" \
@@ -92,7 +86,7 @@ check "harbour predict --attach --feed nmea docks through gpsd and harbour-nav" 
   "$([[ $rc == 0 && $outcome == "DOCKED nmea "* ]] && echo 1 || echo 0)" "exit $rc after $(( $(date +%s) - start )) s: $outcome"
 [[ $rc == 0 ]] || { tail -5 "$work/predict.err"; compose --profile hil logs --no-color --tail 10 >&2 || true; }
 run_id=${outcome##* }
-runs=$(podman run --rm --network host -v "$volume:/data:ro" "$image" harbour runs --db /data/harbour.db --json 2>&1 || true)
+runs=$(volume_runs "$volume")
 row=$(printf '%s' "$runs" | python3 -c '
 import json, sys
 rid = int(sys.argv[1]) if sys.argv[1].isdigit() else -1
@@ -105,8 +99,5 @@ print(m.get("commander"), m.get("outcome"), m.get("source"), m.get("complete"), 
 check "the log volume holds the hil run beside the plant's truth" \
   "$([[ $row == "controller DOCKED gnss True truth" ]] && echo 1 || echo 0)" "run $run_id: $row"
 
-compose "${all_profiles[@]}" down -v --timeout 5 >"$work/down.log" 2>&1
-left=$(podman ps -a --filter "label=com.docker.compose.project=$project" -q | wc -l)
-vols=$(podman volume ls -q | grep -c "$project\|${project//-/}" || true)
-check "down -v leaves no container and no volume" "$([[ $left == 0 && $vols == 0 ]] && echo 1 || echo 0)" "$left containers, $vols volumes"
+check_down_leaves_nothing "${all_profiles[@]}"
 [[ $failed == 0 ]]

@@ -47,13 +47,7 @@ chown -R 10001:10001 "$work/sec"
 export HARBOUR_IMAGE=$image HARBOUR_DOMAIN=$domain HARBOUR_HEADINGS=-30:30:30
 export HARBOUR_SECURITY_DIR=$work/sec HARBOUR_SECURITY=/etc/harbour/security
 
-start=$(date +%s)
-compose --profile sim up -d >"$work/up.log" 2>&1 || { tail -20 "$work/up.log"; check "secured compose --profile sim up -d" 0; exit 1; }
-check "secured compose --profile sim up -d" 1 "$(( $(date +%s) - start )) s"
-campaign=$(compose --profile sim ps -q campaign)
-rc=$(timeout 180 podman wait "$campaign" 2>/dev/null || echo timeout)
-podman logs "$campaign" >"$work/campaign.log" 2>&1 || true
-got=$(grep -E "of .* docked" "$work/campaign.log" | tail -1 || true)
+run_sim_campaign "secured "
 check "the secured campaign job docks every run" "$([[ $rc == 0 && $got == "3 of 3 docked"* ]] && echo 1 || echo 0)" \
   "exit $rc after $(( $(date +%s) - start )) s: $got"
 [[ $rc == 0 ]] || { tail -20 "$work/campaign.log"; compose --profile sim logs --no-color --tail 10 >&2 || true; }
@@ -90,8 +84,7 @@ check "an operator from another CA cannot start a run" \
   "exit $rc: $(tail -1 "$work/other-campaign.txt")"
 
 # The record: the campaign's three runs and nothing else.
-volume=$(podman volume ls -q | grep "^${project//-/}_harbour-log$\|^${project}_harbour-log$" | head -1)
-runs=$(podman run --rm --network host -v "$volume:/data:ro" "$image" harbour runs --db /data/harbour.db --json 2>&1 || true)
+runs=$(volume_runs "$(log_volume)")
 n_runs=$(printf '%s' "$runs" | grep -o '"run_id"' | wc -l)
 n_docked=$(printf '%s' "$runs" | grep -o '"outcome": *"DOCKED"' | wc -l)
 n_complete=$(printf '%s' "$runs" | grep -o '"complete": *true' | wc -l)
@@ -99,8 +92,5 @@ check "the log volume holds the three runs, docked and logged complete, and no o
   "$([[ $n_runs == 3 && $n_docked == 3 && $n_complete == 3 ]] && echo 1 || echo 0)" \
   "$n_runs runs, $n_docked DOCKED, $n_complete complete"
 
-compose --profile sim down -v --timeout 5 >"$work/down.log" 2>&1
-left=$(podman ps -a --filter "label=com.docker.compose.project=$project" -q | wc -l)
-vols=$(podman volume ls -q | grep -c "$project\|${project//-/}" || true)
-check "down -v leaves no container and no volume" "$([[ $left == 0 && $vols == 0 ]] && echo 1 || echo 0)" "$left containers, $vols volumes"
+check_down_leaves_nothing --profile sim
 [[ $failed == 0 ]]
