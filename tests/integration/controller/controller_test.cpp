@@ -872,6 +872,21 @@ long long switch_step(const harness& h, const ann::model& m, double rpm0, long l
     return from;
 }
 
+// The step from which the controller's log says model `id` v`version` answered run 1 of the
+// test vessel (its first "model 'id' vN (…) in force from boat1 run 1 step K" line); −1: none.
+long long logged_switch_step(const std::string& log, const std::string& id, int version)
+{
+    const std::string model = "model '" + id + "' v" + std::to_string(version) + " (";
+    const std::string from = " in force from " + vessel + " run 1 step ";
+    for (auto at = log.find(model); at != std::string::npos; at = log.find(model, at + 1)) {
+        const auto f = log.find(from, at);
+        if (f != std::string::npos && f < log.find('\n', at)) {
+            return std::stoll(log.substr(f + from.size()));
+        }
+    }
+    return -1;
+}
+
 } // namespace
 
 // The scene of the harbour-trainer cases: a log of six demonstrations, a plant and a controller
@@ -934,9 +949,12 @@ TEST(controller, a_model_from_harbour_trainer_is_taken_between_two_steps)
     const std::string file = out + "/tr.v1.json";
     ASSERT_TRUE(std::filesystem::exists(file)) << trainer->output();
     const ann::model m = ann::load_model(file);
-    const long long from = switch_step(h, m, 300, taken_at + 40);
+    // Up to the run's end: the harness may read its states behind the controller, so the step
+    // it had seen when the model was announced is no bound on the switch. The controller's log
+    // names the step it switched at.
+    const long long from = switch_step(h, m, 300, h.last_state_step(1) - 20);
     EXPECT_GT(from, 50);
-    EXPECT_LE(from, taken_at + 1);
+    EXPECT_EQ(from, logged_switch_step(controller->output(), "tr", 1)) << controller->output();
     std::printf("harbour-trainer's v1 answers from step %lld on (announced at step %lld)\n", from,
         taken_at);
 
@@ -1024,8 +1042,9 @@ TEST(controller, a_trainer_killed_mid_training_leaves_the_last_good_model_in_pla
 
     // Every step up to the end answered by v1 from its switch on, through the kill.
     const ann::model v1 = ann::load_model(out + "/tr.v1.json");
-    const long long from = switch_step(h, v1, 300, killed_at + 150);
+    const long long from = switch_step(h, v1, 300, h.last_state_step(1) - 20);
     EXPECT_GE(from, 0);
+    EXPECT_EQ(from, logged_switch_step(controller->output(), "tr", 1)) << controller->output();
     std::vector<std::string> files;
     for (const auto& f : std::filesystem::directory_iterator(out)) {
         files.push_back(f.path().filename().string());
