@@ -224,8 +224,12 @@ std::optional<harbour::logstore::run_info> wait_logged(
         try {
             if (std::filesystem::exists(db)) {
                 harbour::logstore::reader r(db);
+                // The terminal event can be committed while the run's last commands are still
+                // on their way to the logger; the run is settled once the logger has decided
+                // its completeness, which it does only when every stream has caught up or the
+                // run is given up on.
                 auto info = r.run(run_id);
-                if (info && info->outcome && !info->outcome->empty()) {
+                if (info && info->outcome && !info->outcome->empty() && info->complete) {
                     return info;
                 }
             }
@@ -351,6 +355,8 @@ TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
         ASSERT_TRUE(logged.has_value());
         EXPECT_EQ(*logged->outcome, "DOCKED");
         EXPECT_EQ(logged->commander, "controller");
+        EXPECT_EQ(logged->complete, std::optional<bool>(true))
+            << logged->complete_detail.value_or("");
         EXPECT_EQ(logged->gaps, 0);
     }
 
