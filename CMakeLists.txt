@@ -47,6 +47,11 @@ find_package(GeographicLib REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBGPS REQUIRED IMPORTED_TARGET libgps)
 
+# cxxopts' default parser is std::regex, whose templates every file that includes cxxopts.hpp
+# instantiates again (about 5 s of compiling each, at -O3); its hand-written parser reads the
+# same command lines.
+add_compile_definitions(CXXOPTS_NO_REGEX)
+
 # The directory where every executable lands, so the CLI can find its sibling processes.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

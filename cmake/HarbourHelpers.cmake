@@ -69,6 +69,11 @@ function(harbour_add_test name)
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   harbour_set_warnings(${name})
+  # A test's own code is assertions and set-up, never what is measured: -O1 compiles it in about
+  # 60 % of -O3's time. The libraries and services it tests keep the build type's flags.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
   endif()

@@ -24,9 +24,12 @@ fi
 targets=(nmea_reader_fuzz files_fuzz samples_fuzz)
 if [[ ! -f $build/CMakeCache.txt ]]; then
   CC=$cc CXX=$cxx cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DHARBOUR_BUILD_FUZZ=ON -DHARBOUR_BUILD_TESTS=OFF -DHARBOUR_BUILD_BENCH=OFF >/dev/null
 fi
-# Only the fuzz targets and the libraries they link, not the whole project.
+# Only the fuzz targets and the libraries they link, not the whole project. -O1 (not -O2) halves
+# the compile time of this sanitized tree, which CI builds inside its test phase; the targets
+# still run thousands of inputs a second.
 cmake --build "$build" --target "${targets[@]}"
 
 per_target=$(( seconds / ${#targets[@]} ))
