@@ -97,7 +97,10 @@ function stop_system() {
   return new Promise((resolve) => {
     if (!system || system.exitCode !== null || system.signalCode !== null) { resolve(system ? system.exitCode : null); return; }
     const kill = setTimeout(() => { try { system.kill('SIGKILL'); } catch (e) { /* gone */ } }, 10000);
-    system.once('exit', (code) => { clearTimeout(kill); resolve(code); });
+    // 'close' comes after the last of stderr (the summary line is the last thing written);
+    // 'exit' can come before it. A grandchild still holding the pipe must not hang the test.
+    system.once('close', (code) => { clearTimeout(kill); resolve(code); });
+    system.once('exit', (code) => { clearTimeout(kill); setTimeout(() => resolve(code), 3000); });
     system.kill('SIGTERM');
   });
 }

@@ -94,8 +94,12 @@ TEST(plant_commander, compose_in_one_process)
     ASSERT_TRUE(docked);
     EXPECT_EQ(plant.counters().runs_started, 1u);
     EXPECT_EQ(pilot.counters().docked, 1u);
-    // States 0..k were answered once each (k the docked one) and every answer integrated.
-    EXPECT_EQ(pilot.counters().commands_out, plant.counters().steps);
+    // States 0..k were answered once each (k the docked one) and every answer integrated. A
+    // state the plant re-sent after a 0.25 s stall is answered again with the same command,
+    // which the plant ignores: those repeats are the only extra answers allowed.
+    EXPECT_EQ(
+        pilot.counters().commands_out - pilot.counters().states_repeated, plant.counters().steps);
     EXPECT_GE(plant.counters().steps, 1050u); // 45° docks after about 110 s
-    EXPECT_EQ(plant.counters().commands_ignored, 0u);
+    EXPECT_LE(plant.counters().commands_ignored, pilot.counters().states_repeated);
+    EXPECT_LE(pilot.counters().states_repeated, plant.counters().states_resent);
 }

@@ -125,15 +125,16 @@ private:
     dds::waitset ws_;
 };
 
-// Waits until the log has state `step` of `run` committed.
-bool wait_committed(
-    const std::string& db, std::uint32_t run, std::int64_t step, std::chrono::milliseconds timeout)
+// Waits until the logger has committed its verdict that `run` is complete. A state after the
+// terminal event can be committed before the last command or the event itself (they come on
+// other readers), so the last state alone does not say that nothing is still on its way.
+bool wait_complete(const std::string& db, std::uint32_t run, std::chrono::milliseconds timeout)
 {
     const auto deadline = steady::now() + timeout;
     while (steady::now() < deadline) {
         try {
             const ls::reader log(db);
-            if (const auto last = log.last_state_step(run); last && *last >= step) {
+            if (const auto info = log.run(run); info && info->complete.value_or(false)) {
                 return true;
             }
         } catch (const ls::bad_database&) {
@@ -178,7 +179,7 @@ TEST(logger_restart, killed_and_restarted_logger_keeps_every_committed_run_intac
         const auto e = cli.wait_terminal(run, 30s);
         ASSERT_TRUE(e.has_value());
         ASSERT_EQ(e->kind, harbour_msg_EVENT_DOCKED) << dds::get_string(e->reason);
-        ASSERT_TRUE(wait_committed(db, run, e->step + 1, 5s));
+        ASSERT_TRUE(wait_complete(db, run, 10s));
         if (run == 3) {
             break;
         }

@@ -347,8 +347,15 @@ TEST(controller, model_trained_on_a_small_campaign_docks_from_an_unseen_heading)
         const auto cmds = h.commands(r.run_id);
         ASSERT_EQ(cmds.size(), static_cast<std::size_t>(e->step + 1));
         for (const auto& [k, c] : cmds) {
-            ASSERT_EQ(c.size(), 1u) << "step " << k;
-            EXPECT_EQ(c[0].source, harbour_msg_COMMANDER_ANN);
+            // More than one only when the plant re-sent an unanswered state (a stall of 0.25 s
+            // on a loaded machine): the controller then repeats its answer, the policy is not
+            // asked again.
+            ASSERT_GE(c.size(), 1u) << "step " << k;
+            for (const auto& again : c) {
+                EXPECT_EQ(again.source, harbour_msg_COMMANDER_ANN) << "step " << k;
+                EXPECT_EQ(again.rpm, c[0].rpm) << "step " << k << " answered differently";
+                EXPECT_EQ(again.rudder, c[0].rudder) << "step " << k << " answered differently";
+            }
         }
         EXPECT_EQ(cmds.rbegin()->second[0].rpm, 0.0);
         const auto logged = wait_logged(db, r.run_id, 20s);
@@ -426,8 +433,11 @@ TEST(controller, hot_swap_mid_run_misses_no_step)
     for (long long k = 0; k < last; ++k) {
         const auto it = cmds.find(k);
         ASSERT_NE(it, cmds.end()) << "no command for step " << k;
-        ASSERT_EQ(it->second.size(), 1u) << "step " << k << " answered twice";
         const double rpm = it->second[0].rpm;
+        // A re-sent state is answered again with the same command, never by another model.
+        for (const auto& again : it->second) {
+            ASSERT_EQ(again.rpm, rpm) << "step " << k << " answered differently";
+        }
         if (switch_step < 0) {
             if (rpm == 333.0) {
                 switch_step = k;

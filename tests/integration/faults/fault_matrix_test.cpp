@@ -567,6 +567,9 @@ TEST_P(fault_matrix, stated_behaviour_holds)
                 resume(h, c, d.target(), *fault_at);
             }
         } else {
+            // A fault at start-up is timed from the run's START: the plant's discovery wait
+            // begins when it takes the START, however long the others took to come up.
+            fault_at = steady::now();
             start_run(h, c, d, hit);
         }
         // Nobody ends a run whose plant is dead: give it a moment only.

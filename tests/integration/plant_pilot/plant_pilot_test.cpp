@@ -253,9 +253,11 @@ TEST(plant_pilot, stale_command_in_real_time_gives_rpm_0)
     h.start(r);
     ASSERT_TRUE(h.pump_until([&] { return !h.states("boat1", 1).empty(); }, 10s))
         << plant->output();
+    // Timed from before the write: the plant ages the command from when it took it, which is
+    // later, while this test may see the plant's "in force" line late on a loaded machine.
+    const auto sent = steady::now();
     h.command("boat1", 1, 0, 0.0, 600.0);
     ASSERT_TRUE(plant->wait_output("commands from 'test' in force", 5s)) << plant->output();
-    const auto sent = steady::now();
     const auto said = plant->wait_output("older than 0.3 s): rpm 0, rudder held", 5s);
     ASSERT_TRUE(said.has_value()) << plant->output();
     const double after_s = std::chrono::duration<double>(*said - sent).count();

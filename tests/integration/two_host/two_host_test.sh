@@ -116,6 +116,12 @@ check "a run started from the shore docks on the boat" \
 for side in boat shore; do
   db=$work/$side.db
   [[ $side == shore ]] && db=$work/harbour-shore.db
+  # predict returns on the first logger's LOGGED; the other may still be deciding the run.
+  for _ in $(seq 100); do
+    [[ $(sqlite3 "$db" "select complete is not null from runs order by run_id desc limit 1" \
+      2>/dev/null) == 1 ]] && break
+    sleep 0.1
+  done
   row=$(sqlite3 "$db" "select commander || ' ' || outcome || ' ' || complete || ' ' ||
     (select count(*) from states s where s.run_id = r.run_id and s.vessel_id = r.vessel_id)
     from runs r order by run_id desc limit 1" 2>&1)
