@@ -55,24 +55,36 @@ function(harbour_add_executable name)
   endif()
 endfunction()
 
+# The flags of a test's own code (and of the precompiled header they share): warnings, and -O1
+# in a Release tree. A test is assertions and set-up, never what is measured: -O1 compiles it in
+# about 60 % of -O3's time. The libraries and services it tests keep the build type's flags.
+function(harbour_set_test_flags target)
+  harbour_set_warnings(${target})
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
+
 # The test tiers, one per folder under tests/ (tests/CMakeLists.txt).
 set(HARBOUR_TEST_TIERS unit dds integration fuzz browser container)
 
-# harbour_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [ENVIRONMENT ...] [TIMEOUT s])
+# harbour_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [ENVIRONMENT ...] [TIMEOUT s]
+#                  [COSTS case seconds ...])
 # A GoogleTest executable whose cases are discovered into CTest. DDS tests pass their own
 # CYCLONEDDS_URI through ENVIRONMENT so that each suite is pinned to loopback.
 # Every case is labelled with its tier and its topic, from the folder it is declared in
 # (tests/unit/waves → unit, waves), plus LABELS (more topics, e.g. waves), so `ctest -L unit` runs
 # one tier and `ctest -L waves` one topic. A case has exactly one tier label.
+# COSTS names long cases (as CTest lists them, suite.case) with their wall time: a fresh tree has
+# no timings yet, so CTest would start them in declaration order, and one that starts last keeps
+# a core idle at the end. With a COST they start first.
 function(harbour_add_test name)
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS;ENVIRONMENT" ${ARGN})
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS;ENVIRONMENT;COSTS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
-  harbour_set_warnings(${name})
-  # A test's own code is assertions and set-up, never what is measured: -O1 compiles it in about
-  # 60 % of -O3's time. The libraries and services it tests keep the build type's flags.
-  if(CMAKE_BUILD_TYPE STREQUAL "Release")
-    target_compile_options(${name} PRIVATE -O1)
+  harbour_set_test_flags(${name})
+  if(TARGET harbour_test_pch)
+    target_precompile_headers(${name} REUSE_FROM harbour_test_pch)
   endif()
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
@@ -129,6 +141,14 @@ function(harbour_add_test name)
     file(APPEND ${script} "    ENVIRONMENT [==[${A_ENVIRONMENT}]==]\n")
   endif()
   file(APPEND ${script} "  )\nendif()\n")
+  while(A_COSTS)
+    list(POP_FRONT A_COSTS case seconds)
+    file(APPEND ${script}
+      "list(FIND harbour_tests [==[${case}]==] harbour_at)\n"
+      "if(NOT harbour_at EQUAL -1)\n"
+      "  set_tests_properties([==[${case}]==] PROPERTIES COST ${seconds})\n"
+      "endif()\n")
+  endwhile()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 TEST_LIST ${name}_TESTS)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
 endfunction()

@@ -3,7 +3,8 @@
 # bounded time, starting from its seed corpus (made at build time: the real receiver logs cut into
 # pieces, the shipped files, real IDL samples serialized by Cyclone; docs/reliability.md).
 #   scripts/fuzz.sh [SECONDS]      (default 20 s in all, shared between the targets)
-# HARBOUR_FUZZ_BUILD_DIR: the tree (default build/fuzz under the repository). Exit status: 0 no
+# HARBOUR_FUZZ_BUILD_DIR: the tree (default build/fuzz under the repository); HARBOUR_FUZZ_JOBS:
+# compile jobs (default: the number of cores). Exit status: 0 no
 # finding, 1 a finding (the crashing input is left in the tree's fuzz/findings/), 2 bad usage.
 set -euo pipefail
 
@@ -30,7 +31,7 @@ fi
 # Only the fuzz targets and the libraries they link, not the whole project. -O1 (not -O2) halves
 # the compile time of this sanitized tree, which CI builds inside its test phase; the targets
 # still run thousands of inputs a second.
-cmake --build "$build" --target "${targets[@]}"
+cmake --build "$build" -j "${HARBOUR_FUZZ_JOBS:-$(nproc)}" --target "${targets[@]}"
 
 per_target=$(( seconds / ${#targets[@]} ))
 (( per_target >= 1 )) || per_target=1

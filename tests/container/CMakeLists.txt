@@ -15,6 +15,10 @@ set_tests_properties(container_deb_image container_compose_profiles container_co
   LABELS "container;deploy" TIMEOUT 900 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED harbour_ci_image)
 set_tests_properties(container_compose_profiles container_compose_secured PROPERTIES
   DEPENDS container_deb_image)
+# The image takes minutes to make and the compose tests wait for it: start it early.
+set_tests_properties(container_deb_image PROPERTIES COST 900)
+set_tests_properties(container_compose_profiles PROPERTIES COST 800)
+set_tests_properties(container_compose_secured PROPERTIES COST 700)
 # The full multi-stage build compiles everything again: only with HARBOUR_CONTAINER_FULL=1.
 set_tests_properties(container_dockerfile_full PROPERTIES
   LABELS "container;deploy" TIMEOUT 2400 SKIP_RETURN_CODE 77)

@@ -8,7 +8,10 @@ if(NOT HARBOUR_CLANGXX)
   return()
 endif()
 add_test(NAME fuzz_targets COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 60)
+# Started first (COST) and built with one compile job: it then takes one of CTest's slots, like
+# any other test, instead of both cores at the end of the run while the other slot stands idle.
 set_tests_properties(fuzz_targets PROPERTIES
   LABELS "fuzz;nmea;config;protocol"
   TIMEOUT 900
-  ENVIRONMENT "HARBOUR_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
+  COST 1000
+  ENVIRONMENT "HARBOUR_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;HARBOUR_FUZZ_JOBS=1")

@@ -6,6 +6,7 @@
 harbour_add_test(predict_cli_test SOURCES predict_cli_test.cpp
   DEPS harbour::test_common nlohmann_json::nlohmann_json
   TIMEOUT 420
+  COSTS predict_cli.docks_table_4_calm_through_gpsd 140
   ENVIRONMENT "CYCLONEDDS_URI=file://${HARBOUR_TEST_DDS_CONFIG}")
 add_dependencies(predict_cli_test harbour harbour-plant harbour-pilot harbour-logger
   harbour-controller harbour-nav)
