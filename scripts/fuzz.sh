@@ -28,9 +28,9 @@ if [[ ! -f $build/CMakeCache.txt ]]; then
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DHARBOUR_BUILD_FUZZ=ON -DHARBOUR_BUILD_TESTS=OFF -DHARBOUR_BUILD_BENCH=OFF >/dev/null
 fi
-# Only the fuzz targets and the libraries they link, not the whole project. -O1 (not -O2) halves
-# the compile time of this sanitized tree, which CI builds inside its test phase; the targets
-# still run thousands of inputs a second.
+# Only the fuzz targets and the libraries they link, not the whole project. At -O1 (not
+# RelWithDebInfo's -O2) this sanitized tree, which CI builds inside its test phase, compiles
+# faster, and the targets still run thousands of inputs a second.
 cmake --build "$build" -j "${HARBOUR_FUZZ_JOBS:-$(nproc)}" --target "${targets[@]}"
 
 per_target=$(( seconds / ${#targets[@]} ))
