@@ -9,6 +9,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <fcntl.h>
 #include <fstream>
 #include <memory>
@@ -123,11 +124,63 @@ public:
         }
     }
 
+    // When the child logged the first line holding `needle`, read from the line's own stamp
+    // (log_line_stamp), waiting up to `timeout` for it. Unlike wait_output it does not depend on
+    // when this test got to look, which on a loaded machine can be much later. nullopt: no such
+    // line, or no stamp on it.
+    std::optional<std::chrono::system_clock::time_point> logged_at(
+        const std::string& needle, std::chrono::milliseconds timeout) const;
+
 private:
     std::string log_path_;
     pid_t pid_ = -1;
     std::optional<int> status_;
 };
+
+// The "[HH:MM:SS.mmm]" stamp (a harbour service's log pattern, local time) that opens the line
+// of `out` holding position `at`. The stamp has no date: the day (yesterday, today, tomorrow)
+// that puts it closest to now is taken, which is right across midnight too.
+inline std::optional<std::chrono::system_clock::time_point> log_line_stamp(
+    const std::string& out, std::size_t at)
+{
+    if (at >= out.size()) {
+        return std::nullopt;
+    }
+    const auto begin = at == 0 ? std::string::npos : out.rfind('\n', at - 1);
+    const std::string line = out.substr(begin == std::string::npos ? 0 : begin + 1, 16);
+    int h = 0, m = 0, sec = 0, ms = 0;
+    if (std::sscanf(line.c_str(), "[%2d:%2d:%2d.%3d]", &h, &m, &sec, &ms) != 4) {
+        return std::nullopt;
+    }
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t now_t = std::chrono::system_clock::to_time_t(now);
+    std::optional<std::chrono::system_clock::time_point> best;
+    for (int day = -1; day <= 1; ++day) {
+        std::tm tm{};
+        localtime_r(&now_t, &tm);
+        tm.tm_mday += day;
+        tm.tm_hour = h;
+        tm.tm_min = m;
+        tm.tm_sec = sec;
+        tm.tm_isdst = -1;
+        const auto t = std::chrono::system_clock::from_time_t(std::mktime(&tm))
+            + std::chrono::milliseconds(ms);
+        if (!best || std::chrono::abs(t - now) < std::chrono::abs(*best - now)) {
+            best = t;
+        }
+    }
+    return best;
+}
+
+inline std::optional<std::chrono::system_clock::time_point> child_process::logged_at(
+    const std::string& needle, std::chrono::milliseconds timeout) const
+{
+    if (!wait_output(needle, timeout)) {
+        return std::nullopt;
+    }
+    const std::string out = output();
+    return log_line_stamp(out, out.find(needle));
+}
 
 // Where a suite's test cases keep their files, `dir`/<the running case's name>_<name> (so that no
 // two cases share one), and how they start harbour nodes with their output there.

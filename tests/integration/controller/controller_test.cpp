@@ -522,9 +522,10 @@ TEST(controller, killed_controller_in_real_time_puts_the_plant_at_rpm_0)
     h.start(r);
     ASSERT_TRUE(h.pump_until([&] { return h.last_state_step(1) >= 30; }, 20s)) << plant->output();
     ASSERT_TRUE(plant->wait_output("commands from 'controller' in force", 1s)) << plant->output();
+    // Timed by the plant's own log stamp (ms), not by when this test saw the line.
+    const auto killed = std::chrono::system_clock::now();
     controller->signal(SIGKILL);
-    const auto killed = steady::now();
-    const auto said = plant->wait_output("lost (liveliness): rpm 0", 3s);
+    const auto said = plant->logged_at("lost (liveliness): rpm 0", 3s);
     ASSERT_TRUE(said.has_value()) << plant->output();
     const double after_s = std::chrono::duration<double>(*said - killed).count();
     std::printf("plant at rpm 0 %.3f s after the controller was killed\n", after_s);

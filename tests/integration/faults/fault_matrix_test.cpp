@@ -490,15 +490,18 @@ bool settle(harness& h, std::uint32_t run, const harbour_msg_RunEvent& end, bool
 
 // The first line after byte `from` of a process's output that holds `needle`, and when it was
 // seen; polls the log file (the process writes it as it goes).
-std::optional<steady::time_point> wait_line(harness& h, const child_process& p,
+// When `p` logged the first line holding `needle` after offset `from`, by the line's own stamp
+// (not when this test saw it, which on a loaded machine can be much later).
+std::optional<std::chrono::system_clock::time_point> wait_line(harness& h, const child_process& p,
     const std::string& needle, std::size_t from, std::chrono::milliseconds timeout)
 {
-    std::optional<steady::time_point> at;
+    std::optional<std::chrono::system_clock::time_point> at;
     h.pump_until(
         [&] {
             const auto out = p.output();
-            if (out.size() > from && out.find(needle, from) != std::string::npos) {
-                at = steady::now();
+            const auto found = out.size() > from ? out.find(needle, from) : std::string::npos;
+            if (found != std::string::npos) {
+                at = harbour::test::log_line_stamp(out, found);
                 return true;
             }
             return false;
@@ -638,10 +641,12 @@ TEST_P(fault_matrix, stated_behaviour_holds)
         std::size_t plant_from = d.plant().output().size();
         start_run(h, c, d, hit);
         const auto started = steady::now();
+        std::chrono::system_clock::time_point fault_wall{};
         if (c.ph == phase::mid_run) {
             ASSERT_TRUE(h.pump_until([&] { return h.last_t(hit) >= 10.0; }, 30s))
                 << d.plant().output();
             plant_from = d.plant().output().size();
+            fault_wall = std::chrono::system_clock::now();
             fault_at = inject(c, d.target());
         }
         const auto from = c.ph == phase::mid_run ? *fault_at : started;
@@ -654,7 +659,7 @@ TEST_P(fault_matrix, stated_behaviour_holds)
             // writer is seen gone (its lease, 0.25 s).
             const auto said = wait_line(h, d.plant(), " rpm 0", plant_from, 3s);
             ASSERT_TRUE(said.has_value()) << d.plant().output();
-            took_s = std::chrono::duration<double>(*said - from).count();
+            took_s = std::chrono::duration<double>(*said - fault_wall).count();
             observed = "plant: rpm 0";
             EXPECT_LT(took_s, 0.5) << d.plant().output();
             resume(h, c, d.target(), *fault_at);

@@ -214,9 +214,10 @@ TEST(plant_pilot, killed_pilot_in_real_time_gives_rpm_0_via_liveliness)
             return !s.empty() && s.back().t >= 10.0;
         },
         20s));
+    // Timed by the plant's own log stamp (ms), not by when this test saw the line.
+    const auto killed = std::chrono::system_clock::now();
     pilot->signal(SIGKILL);
-    const auto killed = steady::now();
-    const auto said = plant->wait_output("lost (liveliness): rpm 0", 3s);
+    const auto said = plant->logged_at("lost (liveliness): rpm 0", 3s);
     ASSERT_TRUE(said.has_value()) << plant->output();
     const double after_s = std::chrono::duration<double>(*said - killed).count();
     std::printf("rpm 0 said %.3f s after SIGKILL of the pilot\n", after_s);
@@ -253,12 +254,12 @@ TEST(plant_pilot, stale_command_in_real_time_gives_rpm_0)
     h.start(r);
     ASSERT_TRUE(h.pump_until([&] { return !h.states("boat1", 1).empty(); }, 10s))
         << plant->output();
-    // Timed from before the write: the plant ages the command from when it took it, which is
-    // later, while this test may see the plant's "in force" line late on a loaded machine.
-    const auto sent = steady::now();
+    // Timed from before the write (the plant ages the command from when it took it, which is
+    // later) to the plant's own log stamp of its verdict (ms), not to when this test saw it.
+    const auto sent = std::chrono::system_clock::now();
     h.command("boat1", 1, 0, 0.0, 600.0);
     ASSERT_TRUE(plant->wait_output("commands from 'test' in force", 5s)) << plant->output();
-    const auto said = plant->wait_output("older than 0.3 s): rpm 0, rudder held", 5s);
+    const auto said = plant->logged_at("older than 0.3 s): rpm 0, rudder held", 5s);
     ASSERT_TRUE(said.has_value()) << plant->output();
     const double after_s = std::chrono::duration<double>(*said - sent).count();
     EXPECT_GE(after_s, 0.25); // not before the command is stale
