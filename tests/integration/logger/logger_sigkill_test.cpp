@@ -8,6 +8,7 @@
 //
 // HARBOUR_SIGKILL_SEED=N repeats a sequence of kill times; the seed and the times are printed.
 
+#include "collected_process.hpp"
 #include "harbour/flood/flood.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
@@ -45,29 +46,14 @@ constexpr int max_kills = 10;
 constexpr auto kill_budget = 55s; // kills start only within this much of the test's start
 const std::string logger_exe = std::string(HARBOUR_BIN_DIR) + "/harbour-logger";
 
-class logger_process {
+class logger_process : public harbour::test::collected_process {
 public:
     logger_process(const std::string& db, const std::string& dds_config)
-        : proc_({"logger", logger_exe,
-                    {"--domain", std::to_string(domain), "--db", db, "--log-level", "warn"},
-                    {{"CYCLONEDDS_URI", dds_config}}},
-            [this](const std::string&, bool, const std::string& line) {
-                std::lock_guard lock(m_);
-                out_ += line + "\n";
-            })
+        : collected_process({"logger", logger_exe,
+            {"--domain", std::to_string(domain), "--db", db, "--log-level", "warn"},
+            {{"CYCLONEDDS_URI", dds_config}}})
     {
     }
-    hl::process& proc() { return proc_; }
-    std::string output()
-    {
-        std::lock_guard lock(m_);
-        return out_;
-    }
-
-private:
-    std::mutex m_;
-    std::string out_;
-    hl::process proc_;
 };
 
 std::string dds_config()
@@ -168,9 +154,9 @@ TEST_F(logger_sigkill_random, every_committed_sample_survives_and_a_restart_appe
             written.emplace_back(steady::now(), producer->samples_written());
             std::this_thread::sleep_for(2ms);
         }
-        logger.proc().signal(SIGKILL);
+        logger.process().signal(SIGKILL);
         const auto killed_at = steady::now();
-        const auto st = logger.proc().wait_for(10s);
+        const auto st = logger.process().wait_for(10s);
         producer->stop();
         flooding.join();
         ASSERT_TRUE(st.has_value());
@@ -259,8 +245,8 @@ TEST_F(logger_sigkill_random, every_committed_sample_survives_and_a_restart_appe
         }
         EXPECT_EQ(mine(), static_cast<std::size_t>(plan.vessels * plan.runs)) << logger.output();
         ledgers.push_back(producer.sent());
-        logger.proc().signal(SIGTERM);
-        const auto st = logger.proc().wait_for(20s);
+        logger.process().signal(SIGTERM);
+        const auto st = logger.process().wait_for(20s);
         ASSERT_TRUE(st.has_value());
         EXPECT_TRUE(st->success()) << st->describe() << "\n" << logger.output();
     }

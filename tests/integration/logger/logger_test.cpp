@@ -5,6 +5,7 @@
 // runs fed by a navigation feed get their verdict, and bad flags are one line with exit status 2.
 
 #include "cli_run.hpp"
+#include "collected_process.hpp"
 #include "harbour/dds/dds.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/reader.hpp"
@@ -33,27 +34,12 @@ namespace {
 const std::string logger_exe = std::string(HARBOUR_BIN_DIR) + "/harbour-logger";
 const std::string harbour_exe = std::string(HARBOUR_BIN_DIR) + "/harbour";
 
-class logger_process {
+class logger_process : public harbour::test::collected_process {
 public:
     explicit logger_process(std::vector<std::string> args)
-        : proc_({"logger", logger_exe, std::move(args), {}},
-            [this](const std::string&, bool, const std::string& line) {
-                std::lock_guard lock(m_);
-                out_ += line + "\n";
-            })
+        : collected_process({"logger", logger_exe, std::move(args), {}})
     {
     }
-    hl::process& proc() { return proc_; }
-    std::string output()
-    {
-        std::lock_guard lock(m_);
-        return out_;
-    }
-
-private:
-    std::mutex m_;
-    std::string out_;
-    hl::process proc_;
 };
 
 // Publishes like the plant and a commander would.
@@ -230,8 +216,8 @@ TEST_F(logger_test, records_everything_reports_gaps_and_flushes_on_sigterm)
     pub.flush();
     std::this_thread::sleep_for(200ms);
 
-    logger.proc().signal(SIGTERM);
-    const auto st = logger.proc().wait_for(10s);
+    logger.process().signal(SIGTERM);
+    const auto st = logger.process().wait_for(10s);
     ASSERT_TRUE(st.has_value());
     EXPECT_TRUE(st->success()) << st->describe() << "\n" << logger.output();
     const auto out = logger.output();
@@ -287,8 +273,8 @@ TEST_F(logger_test, samples_still_coming_after_the_end_keep_the_run_undecided)
     }
     pub.flush();
     std::this_thread::sleep_for(300ms);
-    logger.proc().signal(SIGTERM);
-    const auto st = logger.proc().wait_for(10s);
+    logger.process().signal(SIGTERM);
+    const auto st = logger.process().wait_for(10s);
     ASSERT_TRUE(st.has_value());
     EXPECT_TRUE(st->success()) << st->describe();
     const ls::reader log(db);
@@ -352,8 +338,8 @@ TEST_F(logger_test, live_feeds_truth_and_real_time_runs_fed_by_the_nav_are_logge
     pub.flush();
     std::this_thread::sleep_for(300ms);
 
-    logger.proc().signal(SIGTERM);
-    const auto st = logger.proc().wait_for(10s);
+    logger.process().signal(SIGTERM);
+    const auto st = logger.process().wait_for(10s);
     ASSERT_TRUE(st.has_value());
     EXPECT_TRUE(st->success()) << st->describe() << "\n" << logger.output();
 
@@ -457,14 +443,14 @@ TEST_F(logger_test, bad_flags_and_files_are_one_line_and_exit_2)
              {"--domain", "41", "--db", (dir_ / "x.db").string(), "--log-level", "loud"},
          }) {
         logger_process p(args);
-        const auto st = p.proc().wait_for(10s);
+        const auto st = p.process().wait_for(10s);
         ASSERT_TRUE(st.has_value());
         const auto out = p.output();
         EXPECT_EQ(st->code, 2) << out;
         EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
     }
     logger_process help({"--help"});
-    ASSERT_TRUE(help.proc().wait().success());
+    ASSERT_TRUE(help.process().wait().success());
     EXPECT_NE(help.output().find("--db"), std::string::npos);
 }
 

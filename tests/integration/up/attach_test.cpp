@@ -7,6 +7,7 @@
 // campaign is flown with it and counted for it. Every child is reaped.
 
 #include "cli_run.hpp"
+#include "collected_process.hpp"
 #include "harbour/launch/process.hpp"
 #include "harbour/logstore/models.hpp"
 
@@ -29,37 +30,12 @@ namespace {
 const std::string bin = HARBOUR_BIN_DIR;
 
 // `harbour up FILE` as a child, its (already prefixed) output collected.
-class up_run {
+class up_run : public harbour::test::collected_process {
 public:
     explicit up_run(const std::string& launch)
-        : process_(hl::process_spec{"up", bin + "/harbour", {"up", launch}, {}},
-            [this](const std::string&, bool, const std::string& line) {
-                std::lock_guard lock(m_);
-                out_ += line + "\n";
-            })
+        : collected_process(hl::process_spec{"up", bin + "/harbour", {"up", launch}, {}})
     {
     }
-    hl::process& process() { return process_; }
-    std::string output()
-    {
-        std::lock_guard lock(m_);
-        return out_;
-    }
-    // How often `needle` occurs in the output so far.
-    std::size_t count(const std::string& needle)
-    {
-        const std::string out = output();
-        std::size_t n = 0;
-        for (auto at = out.find(needle); at != std::string::npos; at = out.find(needle, at + 1)) {
-            ++n;
-        }
-        return n;
-    }
-
-private:
-    std::mutex m_;
-    std::string out_;
-    hl::process process_; // last: stopped (and its reader joined) before the buffer goes
 };
 
 TEST(attach, campaign_and_status_drive_and_see_processes_harbour_up_started)
